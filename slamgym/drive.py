@@ -1,0 +1,186 @@
+"""Run one scripted-teleop episode and summarise what the robot did (``slamgym drive``)."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from slamgym import constants as C
+from slamgym.transforms import rpy_from_mat
+
+MOVING_SPEED = 0.05  # m/s; below this a wheel's slip ratio is not counted
+
+
+@dataclass
+class DriveReport:
+    scenario: str
+    laps_requested: float
+    laps_completed: float
+    steps: int
+    duration_s: float
+    distance_m: float  # ground-truth path length (3D)
+    encoder_distance_m: float  # what the wheels say: mean of both wheels' |r dtheta|
+    max_pitch_deg: float
+    max_height_m: float  # above the start height
+    mean_abs_slip: float  # over steps where the robot or its wheels move
+    slip_fraction: float  # share of those steps with |slip| > 0.2 on a driven wheel
+    terminated: bool
+    truncated: bool
+    wall_time_s: float
+    real_time_factor: float
+    table_duration_s: float
+    table_distance_m: float
+    attempts: list = field(default_factory=list)  # ramp-30 attempts on the slope: encoder vs true
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+    def lines(self) -> list[str]:
+        scale = self.laps_requested / 2.0
+        rows = [
+            f"scenario            {self.scenario}",
+            f"laps                {self.laps_completed:.2f} of {self.laps_requested:g}",
+            f"duration            {self.duration_s:8.1f} s   (Table 3.2 scaled: "
+            f"{self.table_duration_s * scale:.1f} s)",
+            f"distance            {self.distance_m:8.1f} m   (Table 3.2 scaled: "
+            f"{self.table_distance_m * scale:.1f} m)",
+            f"encoder distance    {self.encoder_distance_m:8.1f} m",
+            f"max pitch           {self.max_pitch_deg:8.2f} deg",
+            f"max height          {self.max_height_m:8.3f} m",
+            f"wheel slip          mean |s| {self.mean_abs_slip:.3f}, "
+            f"|s|>0.2 in {100 * self.slip_fraction:.1f} % of moving steps",
+            f"real-time factor    {self.real_time_factor:8.1f} x  ({self.wall_time_s:.1f} s wall)",
+        ]
+        for i, a in enumerate(self.attempts):
+            rows.append(
+                f"ramp attempt {i}      {a['duration_s']:.1f} s on the slope, encoders "
+                f"{a['encoder_m']:.2f} m vs "
+                f"true {a['true_m']:.2f} m, reached deck: {a['reached']}"
+            )
+        return rows
+
+
+def drive(
+    scenario: str,
+    laps: float = 2.0,
+    seed: int = 0,
+    progress: bool = False,
+    env_kwargs: dict | None = None,
+    on_step=None,
+) -> DriveReport:
+    """Drive ``laps`` laps of ``scenario`` with the RouteFollower.
+
+    ``on_step(obs, info)``, when given, sees every step.
+    """
+    from slamgym.agents import RouteFollower
+    from slamgym.envs.registration import episode_steps
+    from slamgym.envs.scenarios import get_scenario
+
+    spec = get_scenario(scenario)
+    env = gym.make(
+        spec.env_id,
+        laps=laps,
+        max_episode_steps=episode_steps(spec.name, laps),
+        **(env_kwargs or {}),
+    )
+    try:
+        obs, info = env.reset(seed=seed)
+        follower = RouteFollower(env.unwrapped)
+        z0 = info["ground_truth"]["pose"][2, 3]
+        prev = info["ground_truth"]["pose"][:3, 3].copy()
+        prev_wheels = obs["wheels"].copy()
+        dist = enc = 0.0
+        max_pitch = max_h = 0.0
+        slips, moving = [], 0
+        positions, enc_cum, times = [prev.copy()], [0.0], [0.0]
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=round(laps * 100), unit="%lap", desc=spec.name, leave=False)
+        t_wall = time.perf_counter()
+        steps, terminated, truncated = 0, False, False
+        while not (terminated or truncated):
+            obs, _, terminated, truncated, info = env.step(follower.act(obs, info))
+            steps += 1
+            T = info["ground_truth"]["pose"]
+            p = T[:3, 3]
+            dist += float(np.linalg.norm(p - prev))
+            prev = p.copy()
+            enc += float(np.mean(np.abs(obs["wheels"] - prev_wheels))) * C.WHEEL_RADIUS
+            prev_wheels = obs["wheels"].copy()
+            positions.append(p.copy())
+            enc_cum.append(enc)
+            times.append(info["time"])
+            max_pitch = max(max_pitch, abs(math.degrees(rpy_from_mat(T[:3, :3])[1])))
+            max_h = max(max_h, float(p[2] - z0))
+            diag = info["diagnostics"]
+            travel = np.maximum(np.abs(diag["wheel_travel_m"]), np.abs(diag["ground_travel_m"]))
+            if (travel > MOVING_SPEED * C.LIDAR_PERIOD).any():
+                moving += 1
+                slips.append(float(np.max(np.abs(diag["wheel_slip"]))))
+            if on_step is not None:
+                on_step(obs, info)
+            if bar is not None:
+                bar.n = min(round(info["laps_completed"] * 100), bar.total)
+                bar.refresh()
+        wall = time.perf_counter() - t_wall
+        if bar is not None:
+            bar.close()
+        slips_a = np.asarray(slips) if slips else np.zeros(1)
+        attempts = _attempts(
+            follower.attempt_log, np.asarray(times), np.asarray(positions), enc_cum
+        )
+        return DriveReport(
+            scenario=spec.name,
+            laps_requested=laps,
+            laps_completed=float(info["laps_completed"]),
+            steps=steps,
+            duration_s=float(info["time"]),
+            distance_m=dist,
+            encoder_distance_m=enc,
+            max_pitch_deg=max_pitch,
+            max_height_m=max_h,
+            mean_abs_slip=float(np.mean(slips_a)),
+            slip_fraction=float(np.mean(slips_a > 0.2)) if moving else 0.0,
+            terminated=bool(terminated),
+            truncated=bool(truncated),
+            wall_time_s=wall,
+            real_time_factor=float(info["time"]) / wall if wall > 0 else float("inf"),
+            table_duration_s=spec.table_duration_s,
+            table_distance_m=spec.table_distance_m,
+            attempts=attempts,
+        )
+    finally:
+        env.close()
+
+
+def _attempts(log, times, positions, enc_cum) -> list[dict]:
+    """Encoder distance against true distance over each ramp attempt's climbing phase."""
+    out = []
+    enc_cum = np.asarray(enc_cum)
+    for a in log:
+        if "end_time" not in a:
+            continue
+        i0 = int(np.searchsorted(times, a["start_time"]))
+        i1 = int(np.searchsorted(times, a["end_time"]))
+        # count from the moment the robot leaves the floor (wheels on the slope)
+        lifted = np.flatnonzero(positions[i0 : i1 + 1, 2] - positions[0, 2] > 0.02)
+        if lifted.size:
+            i0 = i0 + int(lifted[0])
+        steps = np.linalg.norm(np.diff(positions[i0 : i1 + 1], axis=0), axis=1)
+        out.append(
+            {
+                "start_time": a["start_time"],
+                "duration_s": float(a["end_time"] - times[i0]),
+                "encoder_m": float(enc_cum[i1] - enc_cum[i0]),
+                "true_m": float(steps.sum()),
+                "max_height_m": float(positions[i0 : i1 + 1, 2].max() - positions[0, 2]),
+                "reached": bool(a["reached"]),
+            }
+        )
+    return out

@@ -1,0 +1,517 @@
+"""Ray casting for the LiDAR: an Embree scene for the static world, MuJoCo for what moves.
+
+Who is cast is decided by geom groups (``slamgym.constants``):
+
+* group 0, the static world (boxes, planes, meshes): triangulated ONCE into an Open3D/Embree
+  :class:`StaticScene` (``open3d.t.geometry.RaycastingScene``), ~4x faster than ``mj_multiRay``;
+* group 2, moving bodies (pedestrians): cast with MuJoCo's ``mj_multiRay`` against the poses in
+  ``MjData`` by :class:`DynamicCaster`, after culling by the geoms' bounding spheres;
+* groups 1 and 3, the robot: never cast, so the LiDAR cannot see its own robot.
+
+:func:`mujoco_cast` is the plain reference (``mj_multiRay`` on the chosen groups) that the tests
+use as the oracle and the benchmarks as the baseline.
+
+Geoms MuJoCo's ray functions skip are skipped here too: a geom whose material (or, without a
+material, whose rgba) has alpha 0 is invisible to rays. One difference remains: MuJoCo's planes
+are one-sided (a ray from below misses) while the Embree quads are two-sided; a sensor never sits
+below the floor, so scans agree.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import mujoco
+import numpy as np
+import open3d as o3d
+
+from slamgym.constants import GROUP_DYNAMIC, GROUP_ROBOT, GROUP_ROBOT_COLLISION, GROUP_STATIC
+
+__all__ = [
+    "PLANE_INFINITE_HALF_SIZE",
+    "DynamicCaster",
+    "RaycastError",
+    "StaticScene",
+    "geomgroup_mask",
+    "mujoco_cast",
+    "static_triangles",
+]
+
+# Half-size (m) of the quad standing in for an infinite plane (MJCF plane size 0): far beyond any
+# LiDAR range, small enough that float32 hits stay exact to well under a millimetre.
+PLANE_INFINITE_HALF_SIZE = 1.0e4
+
+MJ_MAXVAL = float(mujoco.mjMAXVAL)
+
+# Box corners (sign pattern; index = 4*ix + 2*iy + iz) and its 12 triangles.
+_BOX_SIGNS = np.array(
+    [[sx, sy, sz] for sx in (-1.0, 1.0) for sy in (-1.0, 1.0) for sz in (-1.0, 1.0)]
+)
+_BOX_FACES = np.array(
+    [
+        [0, 1, 3], [0, 3, 2],  # x = -sx
+        [4, 6, 7], [4, 7, 5],  # x = +sx
+        [0, 4, 5], [0, 5, 1],  # y = -sy
+        [2, 3, 7], [2, 7, 6],  # y = +sy
+        [0, 2, 6], [0, 6, 4],  # z = -sz
+        [1, 5, 7], [1, 7, 3],  # z = +sz
+    ],
+    dtype=np.int64,
+)  # fmt: skip
+_QUAD_SIGNS = np.array([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [1.0, 1.0, 0.0], [-1.0, 1.0, 0.0]])
+_QUAD_FACES = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int64)
+
+
+class RaycastError(ValueError):
+    """The model cannot be ray-cast as asked (unsupported static geom, misplaced group...)."""
+
+
+def _geom_label(model: mujoco.MjModel, geom_id: int) -> str:
+    name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, geom_id)
+    body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, int(model.geom_bodyid[geom_id]))
+    return f"geom {name or '<unnamed>'!r} (id {geom_id}, body {body or '<unnamed>'!r})"
+
+
+def _ray_visible(model: mujoco.MjModel) -> np.ndarray:
+    """(ngeom,) bool: MuJoCo's ray functions skip geoms whose material / rgba alpha is 0."""
+    alpha = model.geom_rgba[:, 3].copy()
+    has_mat = model.geom_matid >= 0
+    alpha[has_mat] = model.mat_rgba[model.geom_matid[has_mat], 3]
+    return alpha != 0
+
+
+def geomgroup_mask(groups: Iterable[int]) -> np.ndarray:
+    """The ``geomgroup`` (6,) uint8 argument of MuJoCo's ray functions enabling ``groups`` only."""
+    mask = np.zeros(mujoco.mjNGROUP, dtype=np.uint8)
+    for g in groups:
+        if not 0 <= int(g) < mujoco.mjNGROUP:
+            raise RaycastError(f"geom group {g} out of range 0..{mujoco.mjNGROUP - 1}")
+        mask[int(g)] = 1
+    return mask
+
+
+def static_triangles(
+    model: mujoco.MjModel, data: mujoco.MjData, group: int = GROUP_STATIC
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Triangulate the ray-visible geoms of ``group`` in their current world pose.
+
+    ``data`` must hold the kinematics (call ``mj_forward`` first). Boxes give 12 triangles,
+    planes a quad of their size (each zero half-size -> :data:`PLANE_INFINITE_HALF_SIZE`), meshes
+    their own faces. Returns ``(vertices (V,3) float64, faces (F,3) int64, face_geom (F,) int)``.
+    Raises :class:`RaycastError` naming the geom for any other type, and for a geom of the group
+    on a body that can move (the scene is built once, so it would go stale).
+    """
+    visible = _ray_visible(model)
+    ids = np.flatnonzero((model.geom_group == group) & visible)
+    verts: list[np.ndarray] = []
+    faces: list[np.ndarray] = []
+    owners: list[np.ndarray] = []
+    n_verts = 0
+    for g in ids:
+        g = int(g)
+        if model.body_weldid[model.geom_bodyid[g]] != 0:
+            raise RaycastError(
+                f"{_geom_label(model, g)} is in the static group {group} but its body can move; "
+                f"put moving geometry in group {GROUP_DYNAMIC} (cast by MuJoCo at every column)."
+            )
+        gtype = int(model.geom_type[g])
+        pos = data.geom_xpos[g]
+        mat = data.geom_xmat[g].reshape(3, 3)
+        size = model.geom_size[g]
+        if gtype == mujoco.mjtGeom.mjGEOM_BOX:
+            local = _BOX_SIGNS * size
+            tri = _BOX_FACES
+        elif gtype == mujoco.mjtGeom.mjGEOM_PLANE:
+            half = np.where(size[:2] > 0, size[:2], PLANE_INFINITE_HALF_SIZE)
+            local = _QUAD_SIGNS * np.array([half[0], half[1], 0.0])
+            tri = _QUAD_FACES
+        elif gtype == mujoco.mjtGeom.mjGEOM_MESH:
+            mid = int(model.geom_dataid[g])
+            va, vn = int(model.mesh_vertadr[mid]), int(model.mesh_vertnum[mid])
+            fa, fn = int(model.mesh_faceadr[mid]), int(model.mesh_facenum[mid])
+            local = model.mesh_vert[va : va + vn].astype(np.float64)
+            tri = model.mesh_face[fa : fa + fn].astype(np.int64)
+        else:
+            type_name = mujoco.mjtGeom(gtype).name
+            raise RaycastError(
+                f"{_geom_label(model, g)} of type {type_name} is in the static group {group}; "
+                "the Embree scene supports box, plane and mesh geoms only. Model it as a box or "
+                f"a mesh, or move it to group {GROUP_DYNAMIC}."
+            )
+        verts.append(local @ mat.T + pos)
+        faces.append(tri + n_verts)
+        owners.append(np.full(len(tri), g))
+        n_verts += len(local)
+    if not verts:
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64), np.zeros(0, dtype=int)
+    return np.concatenate(verts), np.concatenate(faces), np.concatenate(owners)
+
+
+class StaticScene:
+    """The static world (geom group 0) as an Embree triangle scene, built once.
+
+    ``cast(origins, directions)`` returns float64 distances, ``np.inf`` on a miss. The LiDAR's
+    hot path uses :meth:`cast_rays` on its own preallocated float32 ray buffer (no copies).
+    ``nthreads`` (default 1) is used for building and casting; 0 lets Open3D use every core.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        nthreads: int = 1,
+        group: int = GROUP_STATIC,
+    ) -> None:
+        if int(nthreads) < 0:
+            raise RaycastError(f"nthreads must be >= 0 (0 = all cores), got {nthreads}")
+        self.nthreads = int(nthreads)
+        vertices, faces, self.face_geom = static_triangles(model, data, group)
+        self.n_triangles = len(faces)
+        self._scene: o3d.t.geometry.RaycastingScene | None = None
+        if self.n_triangles:
+            self._scene = o3d.t.geometry.RaycastingScene(nthreads=self.nthreads)
+            self._scene.add_triangles(
+                o3d.core.Tensor(np.ascontiguousarray(vertices, dtype=np.float32)),
+                o3d.core.Tensor(np.ascontiguousarray(faces, dtype=np.uint32)),
+            )
+
+    def cast_rays(self, rays: np.ndarray) -> np.ndarray:
+        """Hit distance (float32, inf on miss) of ``rays`` (..., 6) float32 C-contiguous.
+
+        Each ray is ``[ox, oy, oz, dx, dy, dz]``; the distance is in units of ``|d|``.
+        """
+        if rays.dtype != np.float32 or not rays.flags.c_contiguous or rays.shape[-1] != 6:
+            raise RaycastError(
+                f"rays must be a C-contiguous float32 array of shape (..., 6), got "
+                f"{rays.dtype} {rays.shape}"
+            )
+        if self._scene is None:
+            return np.full(rays.shape[:-1], np.inf, dtype=np.float32)
+        out = self._scene.cast_rays(o3d.core.Tensor.from_numpy(rays), nthreads=self.nthreads)
+        return out["t_hit"].numpy()
+
+    def cast(self, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
+        """Distances (N,) float64 along unit ``directions`` (N,3) from ``origins`` (N,3) or (3,)."""
+        directions = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
+        rays = np.empty((len(directions), 6), dtype=np.float32)
+        rays[:, :3] = np.asarray(origins, dtype=np.float64)
+        rays[:, 3:] = directions
+        return self.cast_rays(rays).astype(np.float64)
+
+
+class DynamicCaster:
+    """Casts moving geoms (group 2) with ``mj_multiRay``, only where rays can reach them.
+
+    ``active`` is False when the model has no ray-visible geom in the group; then :meth:`cast`
+    returns misses without calling MuJoCo. The geoms can be cast where ``data`` has them now
+    (:meth:`cast`) or where they were when a :meth:`snapshot` was taken (:meth:`cast_snapshot`,
+    which never touches the caller's ``MjData``). Culling: :meth:`cull` tests fans of rays
+    against the geoms' bounding spheres (``geom_rbound``) as cones in the sensor frame (range,
+    elevation band, azimuth window), :meth:`fan_mask` tests a column's half-plane of rays against
+    the geoms' axes (tight for upright capsules).
+    """
+
+    def __init__(self, model: mujoco.MjModel, group: int = GROUP_DYNAMIC) -> None:
+        self.model = model
+        self.group = int(group)
+        self.geom_ids = np.flatnonzero((model.geom_group == group) & _ray_visible(model))
+        for g in self.geom_ids:
+            if model.body_weldid[model.geom_bodyid[g]] == 0:
+                raise RaycastError(
+                    f"{_geom_label(model, int(g))} is in the dynamic group {group} but is welded "
+                    f"to the world; static geometry belongs in group {GROUP_STATIC} (Embree)."
+                )
+        self.body_ids = np.unique(model.geom_bodyid[self.geom_ids])
+        self.active = bool(len(self.geom_ids))
+        ids = self.geom_ids
+        rbound = model.geom_rbound[ids].astype(np.float64)
+        # rbound 0 means unbounded (planes): never cull those
+        self.rbound = np.where(rbound > 0, rbound, np.inf)
+        # swept-sphere bound of each geom for the fan test: a segment along the geom's z axis of
+        # half-length ``_half_len`` and radius ``_radius`` (capsules and cylinders exactly;
+        # anything else the bounding sphere)
+        types = model.geom_type[ids]
+        along_z = (types == mujoco.mjtGeom.mjGEOM_CAPSULE) | (
+            types == mujoco.mjtGeom.mjGEOM_CYLINDER
+        )
+        self._half_len = np.where(along_z, model.geom_size[ids, 1], 0.0)
+        self._radius = np.where(along_z, model.geom_size[ids, 0], self.rbound)
+        self._geomgroup = geomgroup_mask([group])
+        self._geomid = np.empty(0, dtype=np.int32)
+        self._dist = np.empty(0, dtype=np.float64)
+        self._ray_model, self._ray_data = self._compact_model(model, ids)
+        self._full_data: mujoco.MjData | None = None
+
+    @staticmethod
+    def _compact_model(model: mujoco.MjModel, ids: np.ndarray):
+        """A model holding only the moving primitives (one mocap body each), or None.
+
+        ``mj_multiRay`` loops over every geom of its model, so casting against this compact copy
+        instead of the whole hall makes a column ~5x cheaper. Meshes, height fields and SDFs
+        keep using the full model.
+        """
+        primitive = {
+            mujoco.mjtGeom.mjGEOM_PLANE, mujoco.mjtGeom.mjGEOM_SPHERE,
+            mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+            mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_BOX,
+        }  # fmt: skip
+        if not len(ids) or any(int(model.geom_type[g]) not in primitive for g in ids):
+            return None, None
+        spec = mujoco.MjSpec()
+        for g in ids:
+            body = spec.worldbody.add_body(mocap=True)
+            body.explicitinertial = True  # inertial frame = body frame = geom frame
+            body.mass = 1.0
+            body.inertia = [1.0, 1.0, 1.0]
+            body.add_geom(
+                type=mujoco.mjtGeom(int(model.geom_type[g])),
+                size=model.geom_size[g].tolist(),
+                group=GROUP_DYNAMIC,
+                rgba=[1.0, 1.0, 1.0, 1.0],
+                contype=0,
+                conaffinity=0,
+            )
+        compact = spec.compile()
+        return compact, mujoco.MjData(compact)
+
+    def snapshot(self, data: mujoco.MjData) -> np.ndarray:
+        """Where the group's geoms are in ``data``: (G + B, 12) float64.
+
+        Rows are the geoms' ``geom_xpos, geom_xmat`` then their bodies' ``xipos, ximat`` (MuJoCo's
+        ray functions also read the bodies' inertial frames, for their bounding volumes).
+        """
+        snap = np.empty((len(self.geom_ids) + len(self.body_ids), 12))
+        self.snapshot_into(data, snap)
+        return snap
+
+    def snapshot_into(self, data: mujoco.MjData, out: np.ndarray) -> None:
+        """:meth:`snapshot` written into ``out`` (G + B, 12)."""
+        g, b = self.geom_ids, self.body_ids
+        n = len(g)
+        out[:n, :3] = data.geom_xpos[g]
+        out[:n, 3:] = data.geom_xmat[g]
+        out[n:, :3] = data.xipos[b]
+        out[n:, 3:] = data.ximat[b]
+
+    def cast(
+        self,
+        data: mujoco.MjData,
+        origin: np.ndarray,
+        directions: np.ndarray,
+        cutoff: float = MJ_MAXVAL,
+    ) -> np.ndarray:
+        """Distances (n,) float64 along unit ``directions`` (n,3) from one ``origin`` (3,).
+
+        One ``mj_multiRay`` call on the group's geoms only (``flg_static=0``) as they are in
+        ``data``; inf on a miss or beyond ``cutoff``.
+        """
+        directions = np.ascontiguousarray(directions, dtype=np.float64).reshape(-1, 3)
+        n = len(directions)
+        if not self.active:
+            return np.full(n, np.inf)
+        if len(self._dist) != n:
+            self._geomid = np.empty(n, dtype=np.int32)
+            self._dist = np.empty(n, dtype=np.float64)
+        mujoco.mj_multiRay(
+            self.model,
+            data,
+            np.ascontiguousarray(origin, dtype=np.float64),
+            directions.reshape(-1),
+            self._geomgroup,
+            0,
+            -1,
+            self._geomid,
+            self._dist,
+            None,
+            n,
+            float(min(cutoff, MJ_MAXVAL)),
+        )
+        return np.where(self._geomid >= 0, self._dist, np.inf)
+
+    def cast_snapshot(
+        self,
+        snapshot: np.ndarray,
+        origins: np.ndarray,
+        directions: np.ndarray,
+        cutoff: float = MJ_MAXVAL,
+    ) -> np.ndarray:
+        """Distances (F, n) for F fans of rays (one origin (F,3), n directions (F,n,3) each).
+
+        The geoms are placed as in ``snapshot`` (from :meth:`snapshot`) in a private compact model
+        of the moving geoms only (or a private ``MjData`` of the full model when some are meshes);
+        one ``mj_multiRay`` per fan. The caller's ``MjData`` is never touched.
+        """
+        directions = np.ascontiguousarray(directions, dtype=np.float64)
+        origins = np.ascontiguousarray(origins, dtype=np.float64)
+        n_fans, n = directions.shape[:2]
+        if not self.active or not n_fans:
+            return np.full((n_fans, n), np.inf)
+        ng = len(self.geom_ids)
+        if self._ray_model is not None:  # compact model: geom g = body g + 1, frames shared
+            model, rd = self._ray_model, self._ray_data
+            rd.geom_xpos[:] = snapshot[:ng, :3]
+            rd.geom_xmat[:] = snapshot[:ng, 3:]
+            rd.xipos[1:] = snapshot[:ng, :3]
+            rd.ximat[1:] = snapshot[:ng, 3:]
+        else:  # full model in a private MjData
+            if self._full_data is None:
+                self._full_data = mujoco.MjData(self.model)
+                mujoco.mj_kinematics(self.model, self._full_data)
+            model, rd = self.model, self._full_data
+            rd.geom_xpos[self.geom_ids] = snapshot[:ng, :3]
+            rd.geom_xmat[self.geom_ids] = snapshot[:ng, 3:]
+            rd.xipos[self.body_ids] = snapshot[ng:, :3]
+            rd.ximat[self.body_ids] = snapshot[ng:, 3:]
+        geomid = np.empty((n_fans, n), dtype=np.int32)
+        dist = np.empty((n_fans, n), dtype=np.float64)
+        flat = directions.reshape(n_fans, 3 * n)
+        cutoff = float(min(cutoff, MJ_MAXVAL))
+        group, ray = self._geomgroup, mujoco.mj_multiRay
+        for f in range(n_fans):
+            ray(model, rd, origins[f], flat[f], group, 0, -1, geomid[f], dist[f], None, n, cutoff)
+        return np.where(geomid >= 0, dist, np.inf)
+
+    def segment_ends(self, snapshot: np.ndarray) -> np.ndarray:
+        """(..., 2G, 3) ends of the geoms' swept-sphere segments from snapshots (..., G + B, 12).
+
+        Rows 0..G-1 are one end (centre + half-length * z axis), rows G..2G-1 the other;
+        capsules and cylinders use their axis, other geoms a point (their centre).
+        """
+        ng = len(self.geom_ids)
+        centres = snapshot[..., :ng, :3]
+        axis = snapshot[..., :ng, [5, 8, 11]]  # geom z axis: third column of geom_xmat
+        offset = self._half_len[:, None] * axis
+        return np.concatenate([centres + offset, centres - offset], axis=-2)
+
+    def fan_mask(
+        self,
+        ends: np.ndarray,
+        origins: np.ndarray,
+        forward: np.ndarray,
+        up: np.ndarray,
+    ) -> np.ndarray:
+        """Which fans can hit which geom by azimuth alone: (..., F, G) bool, conservative.
+
+        Fan f is the half-plane from ``origins[..., f, :]`` spanned by ``forward`` (its
+        horizontal ray) and ``up`` (the sensor's z axis), world frame, unit and orthogonal, all
+        (..., F, 3). A geom bounded by the swept sphere of a segment (:meth:`segment_ends`, (2G,3)
+        or (..., 2G, 3); capsules and cylinders: their axis and radius, others: their bounding
+        sphere) can be hit only if the segment comes within the radius of that plane, in front
+        of the origin. Much tighter than the bounding cone for upright people.
+        """
+        ng = len(self.geom_ids)
+        f, z = np.moveaxis(forward, -1, 0), np.moveaxis(up, -1, 0)
+        normal = np.stack(  # forward x up
+            [f[1] * z[2] - f[2] * z[1], f[2] * z[0] - f[0] * z[2], f[0] * z[1] - f[1] * z[0]], -1
+        )
+        ends_t = np.swapaxes(ends, -1, -2)  # (..., 3, 2G)
+        # signed distances of both segment ends to each fan's plane, and along its ray
+        side = normal @ ends_t - np.sum(normal * origins, axis=-1, keepdims=True)
+        ahead = forward @ ends_t - np.sum(forward * origins, axis=-1, keepdims=True)
+        s1, s2 = side[..., :ng], side[..., ng:]
+        across = np.where(s1 * s2 <= 0.0, 0.0, np.minimum(np.abs(s1), np.abs(s2)))
+        r = self._radius + 1e-9
+        return (across <= r) & (np.maximum(ahead[..., :ng], ahead[..., ng:]) >= -r)
+
+    def cull(
+        self,
+        centres: np.ndarray,
+        origins: np.ndarray,
+        rotations: np.ndarray,
+        azimuths: np.ndarray,
+        elevation_range: tuple[float, float],
+        cutoff: float = np.inf,
+        azimuth_tolerance: float | np.ndarray = 0.0,
+        rotation_margin: float | np.ndarray = 0.0,
+        translation_margin: float | np.ndarray = 0.0,
+    ) -> np.ndarray:
+        """Which fans of rays can hit which geom: (..., G) bool, conservative (drops no hit).
+
+        A fan leaves ``origins`` (...,3) with sensor-frame azimuth within ``azimuth_tolerance``
+        of ``azimuths`` (...) (rad, CCW from the sensor's +x) and elevations inside
+        ``elevation_range`` (rad); ``rotations`` (...,3,3) is world<-sensor. ``centres``
+        (G,3) or (...,G,3) are the geoms' centres (``geom_xpos``). Seen from the origin, a geom's
+        bounding sphere of radius rb at distance d is a cone of half-angle a = asin(rb / d)
+        around elevation e and azimuth p. It is widened by ``rotation_margin`` (rad) plus
+        asin(``translation_margin`` / (d - rb)) when the fans' sensor may still turn or move by
+        that much. A fan is kept when d - rb <= cutoff, the cone overlaps the elevation band, and
+        its azimuth is within asin(sin a / cos e) of p (any azimuth if the cone holds a pole); or
+        when the origin is (or may move) inside the sphere.
+        """
+        origins = np.asarray(origins, dtype=np.float64)
+        v_world = centres - origins[..., None, :]  # (..., G, 3)
+        v = np.einsum("...ji,...gj->...gi", rotations, v_world)  # in the sensor frame
+        dist = np.sqrt(np.einsum("...i,...i->...", v, v))
+        rb = self.rbound
+        tm = np.asarray(translation_margin, dtype=np.float64)[..., None]
+        clearance = dist - rb
+        inside = clearance <= tm
+        with np.errstate(divide="ignore", invalid="ignore"):
+            safe = np.where(inside, 1.0, dist)
+            half = np.arcsin(np.clip(rb / safe, 0.0, 1.0))
+            half += np.asarray(rotation_margin, dtype=np.float64)[..., None]
+            half += np.arcsin(np.clip(tm / np.where(inside, 1.0, clearance), 0.0, 1.0))
+            half += 1e-6  # float slack
+            elev = np.arcsin(np.clip(v[..., 2] / safe, -1.0, 1.0))
+            lo, hi = elevation_range
+            in_band = (elev - half <= hi) & (elev + half >= lo)
+            pole = np.abs(elev) + half >= np.pi / 2
+            az_half = np.arcsin(np.clip(np.sin(half) / np.cos(elev), 0.0, 1.0))
+            az_geom = np.arctan2(v[..., 1], v[..., 0])
+            d_az = np.abs((np.asarray(azimuths)[..., None] - az_geom + np.pi) % (2 * np.pi) - np.pi)
+            tol = np.asarray(azimuth_tolerance, dtype=np.float64)[..., None]
+            in_az = pole | (d_az <= az_half + tol + 1e-6)
+        return inside | (in_band & in_az & (clearance <= cutoff))
+
+
+def mujoco_cast(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    origins: np.ndarray,
+    directions: np.ndarray,
+    groups: Iterable[int] = (GROUP_STATIC, GROUP_DYNAMIC),
+    cutoff: float = MJ_MAXVAL,
+) -> np.ndarray:
+    """Reference cast with plain ``mj_multiRay``: distances (N,) float64, inf on a miss.
+
+    ``origins`` is (3,) (one call for all rays) or (N,3) (one call per distinct origin).
+    ``groups`` are the geom groups seen; the robot groups (1 and 3) are refused so a reference
+    can never see its own robot.
+    """
+    groups = tuple(int(g) for g in groups)
+    robot = {GROUP_ROBOT, GROUP_ROBOT_COLLISION} & set(groups)
+    if robot:
+        raise RaycastError(f"mujoco_cast must not see the robot groups {sorted(robot)}")
+    mask = geomgroup_mask(groups)
+    directions = np.ascontiguousarray(directions, dtype=np.float64).reshape(-1, 3)
+    n = len(directions)
+    origins = np.asarray(origins, dtype=np.float64)
+    geomid = np.empty(n, dtype=np.int32)
+    dist = np.empty(n, dtype=np.float64)
+    cutoff = float(min(cutoff, MJ_MAXVAL))
+    if origins.shape == (3,):
+        mujoco.mj_multiRay(
+            model, data, origins, directions.reshape(-1), mask, 1, -1, geomid, dist, None, n,
+            cutoff,
+        )  # fmt: skip
+    else:
+        origins = origins.reshape(-1, 3)
+        if len(origins) != n:
+            raise RaycastError(f"got {len(origins)} origins for {n} directions")
+        unique, inverse = np.unique(origins, axis=0, return_inverse=True)
+        inverse = inverse.reshape(-1)
+        order = np.argsort(inverse, kind="stable")
+        bounds = np.searchsorted(inverse[order], np.arange(len(unique) + 1))
+        for u in range(len(unique)):
+            idx = order[bounds[u] : bounds[u + 1]]
+            k = len(idx)
+            gid = np.empty(k, dtype=np.int32)
+            dst = np.empty(k, dtype=np.float64)
+            mujoco.mj_multiRay(
+                model, data, np.ascontiguousarray(unique[u]),
+                np.ascontiguousarray(directions[idx]).reshape(-1), mask, 1, -1, gid, dst, None,
+                k, cutoff,
+            )  # fmt: skip
+            geomid[idx] = gid
+            dist[idx] = dst
+    return np.where(geomid >= 0, dist, np.inf)
