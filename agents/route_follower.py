@@ -2,7 +2,8 @@
 
 It drives the scenario's route lap after lap with pure pursuit on the ground-truth pose (the
 operator could see the robot), at the scenario's cruise speed, slowing in turns, with the
-acceleration limits of a careful human driver. At an attempt waypoint (the 30° ramp deck) it
+acceleration limits of a joystick driver (1 m/s², 2 rad/s²): on the slippery zone's oily floor
+that is more than the tyres can transmit, so the wheels slip when it speeds up and turns. At an attempt waypoint (the 30° ramp deck) it
 drives straight at it; when the robot has stopped making progress for ``stall_time_s`` it gives
 up, reverses to the previous waypoint and carries on to the next one. Whether the robot makes it
 up is decided by the physics (friction, weight, motor torque), never by this driver.
@@ -24,8 +25,8 @@ class RouteFollower:
         env,
         lookahead_m: float = 1.5,
         cruise_speed: float | None = None,
-        max_accel: float = 0.5,
-        max_angular_accel: float = 1.5,
+        max_accel: float = 1.0,
+        max_angular_accel: float = 2.0,
         max_angular_speed: float = 0.8,
         attempt_speed: float = 0.6,
         stall_time_s: float = 6.0,

@@ -6,7 +6,7 @@
 <mujoco>
   <worldbody>
     <geom name="slippery_zone" class="static" type="box" material="slippery" priority="2"
-          friction="0.15 0.005 0.0001" pos="13 0 -0.05" size="10 7.5 0.05"/>
+          friction="0.08 0.005 0.0001" pos="13 0 -0.05" size="10 7.5 0.05"/>
     <geom name="floor_west" class="static" type="box" material="floor" pos="-11.5 0 -0.05" size="14.5 18 0.05"/>
     <geom name="floor_east" class="static" type="box" material="floor" pos="24.5 0 -0.05" size="1.5 18 0.05"/>
     <geom name="floor_south" class="static" type="box" material="floor" pos="13 -12.75 -0.05" size="10 5.25 0.05"/>

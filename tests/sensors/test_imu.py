@@ -27,19 +27,20 @@ def test_white_noise_std_matches_datasheet_density():
 
 
 def test_bias_random_walk_drifts_at_configured_rate():
-    cfg = ImuConfig(gyro_noise_density=0.0, accel_noise_density=0.0)
+    # a short correlation time keeps the test fast; the scaling is the same
+    cfg = ImuConfig(gyro_noise_density=0.0, accel_noise_density=0.0, bias_correlation_s=0.5)
     finals = []
-    for seed in range(40):
+    for seed in range(150):
         imu = Imu(cfg)
         rng = np.random.default_rng(seed)
         imu.reset(np.array([1.0, 0, 0, 0]), rng)
         b0 = imu.gyro_bias
         out = np.zeros(10)
-        for _ in range(int(100 * cfg.rate_hz)):  # 100 s = bias_correlation_s
+        for _ in range(int(cfg.bias_correlation_s * cfg.rate_hz)):
             imu.sample(np.zeros(3), np.array([0, 0, GRAVITY]), np.array([1.0, 0, 0, 0]), rng, out)
         finals.append(imu.gyro_bias - b0)
     # after bias_correlation_s the drift's std equals the in-run bias stability
-    assert np.std(finals) == pytest.approx(cfg.gyro_bias_stability, rel=0.25)
+    assert np.std(finals) == pytest.approx(cfg.gyro_bias_stability, rel=0.15)
 
 
 def test_ideal_imu_reports_truth():
