@@ -14,38 +14,9 @@ y = +-1.5 and deeper dips (to y = 3.5 in the north band, y = -3.5 once in the so
 from __future__ import annotations
 
 from .base import PedestrianLoop, ScenarioSpec
+from .hall_routes import hall_lap
 
-ROUTE = (
-    # central aisle: east along y = -1.5, U-turn, west along y = +1.5
-    (-16.0, -1.5),
-    (17.5, -1.5),
-    (17.5, 1.5),
-    (-20.0, 1.5),
-    # north serpentine, west to east, dips down to y = 3.5 (past the pillars at y = 5.5)
-    (-20.0, 14.3),
-    (-12.0, 14.3),
-    (-12.0, 3.5),
-    (-4.0, 3.5),
-    (-4.0, 14.3),
-    (4.0, 14.3),
-    (4.0, 3.5),
-    (12.0, 3.5),
-    (12.0, 14.3),
-    (20.0, 14.3),
-    # the east aisle x = 20 straight down to the south lane
-    (20.0, -14.3),
-    # south serpentine, east to west: rises to y = -7.1, then to y = -3.5
-    (12.0, -14.3),
-    (12.0, -7.1),
-    (4.0, -7.1),
-    (4.0, -14.3),
-    (-4.0, -14.3),
-    (-4.0, -3.5),
-    (-12.0, -3.5),
-    (-12.0, -14.3),
-    (-20.0, -14.3),
-    (-20.0, -1.5),
-)
+ROUTE = hall_lap(out_y=-1.5, back_y=1.5, turn_x=17.5, north_dips=(3.5, 3.5), south_dips=(7.1, 3.5))
 
 PEDESTRIANS = (
     # across the central aisle between the pillars at x = -8 and the aisle x = -12

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 
 from .base import ScenarioSpec
+from .hall_routes import hall_lap
 
 SLOPE_DEG = 15.0
 DECK_HEIGHT = 0.55  # m, top of the deck
@@ -26,37 +27,7 @@ WIDTH = 2.5
 FOOT_X = DECK_CENTER_X - DECK_LENGTH / 2 - DECK_HEIGHT / math.tan(math.radians(SLOPE_DEG))
 FAR_FOOT_X = 2 * DECK_CENTER_X - FOOT_X
 
-ROUTE = (
-    # central aisle: east along y = -2.5 over the ramp, U-turn, west along y = +2.0
-    (-16.0, AXIS_Y),
-    (17.5, AXIS_Y),
-    (17.5, 2.0),
-    (-20.0, 2.0),
-    # north serpentine, west to east: dips to y = 4.0, then to the pillar lane y = 7.1
-    (-20.0, 14.3),
-    (-12.0, 14.3),
-    (-12.0, 4.0),
-    (-4.0, 4.0),
-    (-4.0, 14.3),
-    (4.0, 14.3),
-    (4.0, 7.1),
-    (12.0, 7.1),
-    (12.0, 14.3),
-    (20.0, 14.3),
-    # the east aisle x = 20 straight down to the south lane
-    (20.0, -14.3),
-    # south serpentine, east to west: rises to the pillar lane y = -7.1
-    (12.0, -14.3),
-    (12.0, -7.1),
-    (4.0, -7.1),
-    (4.0, -14.3),
-    (-4.0, -14.3),
-    (-4.0, -7.1),
-    (-12.0, -7.1),
-    (-12.0, -14.3),
-    (-20.0, -14.3),
-    (-20.0, AXIS_Y),
-)
+ROUTE = hall_lap(out_y=-2.5, back_y=2.0, turn_x=17.5, north_dips=(4.0, 7.1), south_dips=(7.1, 7.1))
 
 SPEC = ScenarioSpec(
     name="Ramp15",

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 
 from .base import ScenarioSpec
+from .hall_routes import hall_lap
 
 SLOPE_DEG = 30.0
 DECK_HEIGHT = 0.55
@@ -31,42 +32,23 @@ FAR_FOOT_X = 2 * DECK_CENTER_X - FOOT_X
 APPROACH_M = 3.0  # the approach waypoint lies this far before the foot, on the axis
 ATTEMPT_SPUR_M = 2.8  # metres driven from the approach waypoint towards the deck, each way
 
-ROUTE = (
+# the eastbound run: approach, the attempt, and the detour north of the ramp back onto the lane
+ATTEMPT_AND_DETOUR = (
     (-16.0, AXIS_Y),
     (FOOT_X - APPROACH_M, AXIS_Y),  # 1: approach, straight on the ramp's axis
     (DECK_CENTER_X, AXIS_Y),  # 2: attempt waypoint on the deck (never reached)
-    # detour north of the ramp, back onto the lane past the far foot
     (-3.5, 0.0),
     (3.5, 0.0),
     (6.5, AXIS_Y),
-    (18.0, AXIS_Y),
-    # U-turn, west along y = 2.0
-    (18.0, 2.0),
-    (-20.0, 2.0),
-    # north serpentine, west to east, dips to y = 4.0
-    (-20.0, 14.3),
-    (-12.0, 14.3),
-    (-12.0, 4.0),
-    (-4.0, 4.0),
-    (-4.0, 14.3),
-    (4.0, 14.3),
-    (4.0, 4.0),
-    (12.0, 4.0),
-    (12.0, 14.3),
-    (20.0, 14.3),
-    # the east aisle x = 20 straight down to the south lane
-    (20.0, -14.3),
-    # south serpentine, east to west: rises to y = -4.0 (east of the ramp), then to y = -7.1
-    (12.0, -14.3),
-    (12.0, -4.0),
-    (4.0, -4.0),
-    (4.0, -14.3),
-    (-4.0, -14.3),
-    (-4.0, -7.1),
-    (-12.0, -7.1),
-    (-12.0, -14.3),
-    (-20.0, -14.3),
-    (-20.0, AXIS_Y),
+)
+# the south serpentine's east loop rises only to y = -4.0, east of the ramp
+ROUTE = hall_lap(
+    out_y=AXIS_Y,
+    back_y=2.0,
+    turn_x=18.0,
+    north_dips=(4.0, 4.0),
+    south_dips=(4.0, 7.1),
+    central=ATTEMPT_AND_DETOUR,
 )
 
 SPEC = ScenarioSpec(

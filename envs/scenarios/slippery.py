@@ -20,6 +20,7 @@ from importlib.resources import files
 from pathlib import Path
 
 from .base import ScenarioSpec
+from .hall_routes import hall_lap
 
 ZONE_FILE = "add_slippery.xml"
 ZONE_GEOM = "slippery_zone"
@@ -49,37 +50,7 @@ def read_zone(path: Path | None = None) -> dict:
     raise ValueError(f"{path}: no geom named {ZONE_GEOM!r}; the SlipperyZone scene needs it")
 
 
-ROUTE = (
-    # central aisle: east along y = -1.5 into the zone, U-turn inside it, west along y = +1.5
-    (-16.0, -1.5),
-    (18.0, -1.5),
-    (18.0, 1.5),
-    (-20.0, 1.5),
-    # north serpentine, west to east, dips down to y = 3.5 (the x = 4..12 dip is in the zone)
-    (-20.0, 14.3),
-    (-12.0, 14.3),
-    (-12.0, 3.5),
-    (-4.0, 3.5),
-    (-4.0, 14.3),
-    (4.0, 14.3),
-    (4.0, 3.5),
-    (12.0, 3.5),
-    (12.0, 14.3),
-    (20.0, 14.3),
-    # the east aisle x = 20 straight down, across the zone, to the south lane
-    (20.0, -14.3),
-    # south serpentine, east to west, rises to y = -3.5 (the x = 12..4 rise is in the zone)
-    (12.0, -14.3),
-    (12.0, -3.5),
-    (4.0, -3.5),
-    (4.0, -14.3),
-    (-4.0, -14.3),
-    (-4.0, -3.5),
-    (-12.0, -3.5),
-    (-12.0, -14.3),
-    (-20.0, -14.3),
-    (-20.0, -1.5),
-)
+ROUTE = hall_lap(out_y=-1.5, back_y=1.5, turn_x=18.0, north_dips=(3.5, 3.5), south_dips=(3.5, 3.5))
 
 SPEC = ScenarioSpec(
     name="SlipperyZone",

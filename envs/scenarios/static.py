@@ -10,39 +10,9 @@ vertical aisles x = -20, -12, -4, 4, 12, 20; the central aisle is free for |y| <
 from __future__ import annotations
 
 from .base import ScenarioSpec
+from .hall_routes import hall_lap
 
-ROUTE = (
-    # central aisle: east along y = -2.5, U-turn, west along y = +2.5
-    (-16.0, -2.5),
-    (18.0, -2.5),
-    (18.0, 2.5),
-    (-20.0, 2.5),
-    # north serpentine, west to east: up x = -20, dips to the pillar lane y = 7.1
-    (-20.0, 14.3),
-    (-12.0, 14.3),
-    (-12.0, 7.1),
-    (-4.0, 7.1),
-    (-4.0, 14.3),
-    (4.0, 14.3),
-    (4.0, 7.1),
-    (12.0, 7.1),
-    (12.0, 14.3),
-    (20.0, 14.3),
-    # the east aisle x = 20 straight down to the south lane
-    (20.0, -14.3),
-    # south serpentine, east to west: rises to the pillar lane y = -7.1
-    (12.0, -14.3),
-    (12.0, -7.1),
-    (4.0, -7.1),
-    (4.0, -14.3),
-    (-4.0, -14.3),
-    (-4.0, -7.1),
-    (-12.0, -7.1),
-    (-12.0, -14.3),
-    (-20.0, -14.3),
-    # up x = -20 back into the central aisle
-    (-20.0, -2.5),
-)
+ROUTE = hall_lap(out_y=-2.5, back_y=2.5, turn_x=18.0, north_dips=(7.1, 7.1), south_dips=(7.1, 7.1))
 
 SPEC = ScenarioSpec(
     name="Static",
