@@ -2,11 +2,13 @@
 
 It drives the scenario's route lap after lap with pure pursuit on the ground-truth pose (the
 operator could see the robot), at the scenario's cruise speed, slowing in turns, with the
-acceleration limits of a joystick driver (1 m/s², 2 rad/s²): on the slippery zone's oily floor
-that is more than the tyres can transmit, so the wheels slip when it speeds up and turns. At an attempt waypoint (the 30° ramp deck) it
-drives straight at it; when the robot has stopped making progress for ``stall_time_s`` it gives
-up, reverses to the previous waypoint and carries on to the next one. Whether the robot makes it
-up is decided by the physics (friction, weight, motor torque), never by this driver.
+acceleration limits of a joystick driver (1 m/s², 2 rad/s²). On the slippery zone's oily floor
+that is more than the tyres can transmit, so the wheels slip when it speeds up and turns.
+
+At an attempt waypoint (the 30° ramp deck) it drives straight at it; when the robot has stopped
+making progress for ``stall_time_s`` it gives up, reverses to the previous waypoint and carries
+on to the next one. Whether the robot makes it up is decided by the physics (friction, weight,
+motor torque), never by this driver.
 """
 
 from __future__ import annotations
