@@ -332,16 +332,19 @@ class SlamEnv(gym.Env):
         return obs, info
 
     def _slip(self, T0: np.ndarray, T1: np.ndarray, dtheta: np.ndarray) -> dict:
-        """Longitudinal slip of each driven wheel over the step: (wheel - ground travel) / max."""
+        """Longitudinal slip of each driven wheel over the step.
+
+        ``(wheel travel - ground travel) / max(|wheel|, |ground|, 0.01 m)``: +1 a wheel spinning
+        in place, -1 a locked wheel sliding; the 0.01 m floor (0.1 m/s) keeps near-standstill
+        steps from turning millimetres of contact creep into large ratios.
+        """
         wheel_travel = C.WHEEL_RADIUS * dtheta
         c0 = T0[:3, :3] @ self._wheel_offsets.T + T0[:3, 3:4]
         c1 = T1[:3, :3] @ self._wheel_offsets.T + T1[:3, 3:4]
         forward = 0.5 * (T0[:3, 0] + T1[:3, 0])
         ground_travel = forward @ (c1 - c0)
-        denom = np.maximum(np.abs(wheel_travel), np.abs(ground_travel))
-        ratio = np.where(
-            denom > 1e-4, (wheel_travel - ground_travel) / np.maximum(denom, 1e-12), 0.0
-        )
+        denom = np.maximum(np.maximum(np.abs(wheel_travel), np.abs(ground_travel)), 0.01)
+        ratio = (wheel_travel - ground_travel) / denom
         return {
             "wheel_slip": ratio,
             "wheel_travel_m": wheel_travel,

@@ -35,6 +35,7 @@ class DriveReport:
     table_duration_s: float
     table_distance_m: float
     attempts: list = field(default_factory=list)  # ramp-30 attempts on the slope: encoder vs true
+    zone_slip: dict | None = None  # slippery zone: slip on the zone against the floor outside
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -55,6 +56,16 @@ class DriveReport:
             f"|s|>0.2 in {100 * self.slip_fraction:.1f} % of moving steps",
             f"real-time factor    {self.real_time_factor:8.1f} x  ({self.wall_time_s:.1f} s wall)",
         ]
+        if self.zone_slip:
+            z = self.zone_slip
+            rows.append(
+                f"slip on the zone    mean |s| {z['inside_mean']:.3f}, |s|>0.1 in "
+                f"{100 * z['inside_fraction']:.1f} % of moving steps ({z['inside_steps']} steps)"
+            )
+            rows.append(
+                f"slip off the zone   mean |s| {z['outside_mean']:.3f}, |s|>0.1 in "
+                f"{100 * z['outside_fraction']:.1f} % of moving steps"
+            )
         for i, a in enumerate(self.attempts):
             rows.append(
                 f"ramp attempt {i}      {a['duration_s']:.1f} s on the slope, encoders "
@@ -95,7 +106,7 @@ def drive(
         prev_wheels = obs["wheels"].copy()
         dist = enc = 0.0
         max_pitch = max_h = 0.0
-        slips, moving = [], 0
+        slips, slip_xy, moving = [], [], 0
         positions, enc_cum, times = [prev.copy()], [0.0], [0.0]
         bar = None
         if progress:
@@ -123,6 +134,7 @@ def drive(
             if (travel > MOVING_SPEED * C.LIDAR_PERIOD).any():
                 moving += 1
                 slips.append(float(np.max(np.abs(diag["wheel_slip"]))))
+                slip_xy.append(p[:2].copy())
             if on_step is not None:
                 on_step(obs, info)
             if bar is not None:
@@ -154,9 +166,30 @@ def drive(
             table_duration_s=spec.table_duration_s,
             table_distance_m=spec.table_distance_m,
             attempts=attempts,
+            zone_slip=_zone_slip(spec.extra, np.asarray(slips), np.asarray(slip_xy)),
         )
     finally:
         env.close()
+
+
+def _zone_slip(extra: dict, slips: np.ndarray, xy: np.ndarray) -> dict | None:
+    """Slip statistics on the slippery zone (1 m inside its edges) and off it."""
+    if "zone_min" not in extra or len(slips) == 0:
+        return None
+    lo, hi = np.asarray(extra["zone_min"]) + 1.0, np.asarray(extra["zone_max"]) - 1.0
+    inside = np.all((xy > lo) & (xy < hi), axis=1)
+
+    def stats(s):
+        return (float(np.mean(s)), float(np.mean(s > 0.1))) if len(s) else (0.0, 0.0)
+
+    (im, i_f), (om, o_f) = stats(slips[inside]), stats(slips[~inside])
+    return {
+        "inside_mean": im,
+        "inside_fraction": i_f,
+        "inside_steps": int(inside.sum()),
+        "outside_mean": om,
+        "outside_fraction": o_f,
+    }
 
 
 def _attempts(log, times, positions, enc_cum) -> list[dict]:

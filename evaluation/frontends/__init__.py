@@ -1,0 +1,43 @@
+"""Front-end registry: name -> factory of a :class:`~slamgym.evaluation.frontends.base.Frontend`.
+
+Factories import their module lazily, so a front-end with heavy or optional dependencies costs
+nothing until it is made. Add one with ``FRONTENDS["name"] = factory``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+
+
+def _wheel(**kw) -> Frontend:
+    from slamgym.evaluation.frontends.wheel import WheelOdometry
+
+    return WheelOdometry(**kw)
+
+
+def _kiss_icp(**kw) -> Frontend:
+    from slamgym.evaluation.frontends.kiss_icp import KissIcpFrontend
+
+    return KissIcpFrontend(**kw)
+
+
+FRONTENDS: dict[str, Callable[..., Frontend]] = {
+    "wheel": _wheel,
+    "kiss-icp": _kiss_icp,
+}
+
+
+def make_frontend(name: str, **kw) -> Frontend:
+    """A new front-end by registry name; keyword arguments go to its constructor."""
+    try:
+        factory = FRONTENDS[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown front-end {name!r}; valid names: {', '.join(sorted(FRONTENDS))}"
+        ) from None
+    return factory(**kw)
+
+
+__all__ = ["FRONTENDS", "Frontend", "FrontendSpec", "make_frontend"]
