@@ -1,11 +1,16 @@
-"""The ``slamgym`` command line: ``slamgym drive``, ``slamgym bench-sim`` (``--help`` on each)."""
+"""The ``slamgym`` command line: ``slamgym drive``, ``slamgym eval``, ``slamgym bench-sim``
+(``--help`` on each)."""
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import time
 from pathlib import Path
+
+MIN_COVERAGE = 0.9  # = slamgym.evaluation.sync.MIN_COVERAGE (tested); that module loads lazily
 
 
 def _scenario_list(text: str) -> list[str]:
@@ -62,6 +67,80 @@ def cmd_bench_sim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a fraction in [0, 1]")
+    return value
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from slamgym.evaluation.metrics import evaluate
+    from slamgym.evaluation.trajectory import read_tum
+
+    try:
+        gt, est = read_tum(args.gt), read_tum(args.est)
+        result = evaluate(
+            gt,
+            est,
+            delta_m=args.delta,
+            max_time_diff=args.max_time_diff,
+            min_coverage=args.min_coverage,
+            pairs_from=args.pairs_from,
+        )
+    except (OSError, ValueError) as exc:  # the evaluation's errors are ValueErrors
+        print(f"slamgym eval: error: {exc}", file=sys.stderr)
+        return 1
+    print(f"ground truth {args.gt}  ({len(gt)} poses)")
+    print(f"estimate     {args.est}  ({len(est)} poses)")
+    print("\n".join(result.lines()), flush=True)
+    _write_json(args.json, {"gt": str(args.gt), "est": str(args.est), **result.as_dict()})
+    return 0
+
+
+def _frontend_list(text: str) -> list[str]:
+    from slamgym.evaluation.frontends import FRONTENDS
+
+    names = list(FRONTENDS) if text.lower() == "all" else [t.strip() for t in text.split(",")]
+    unknown = [n for n in names if n not in FRONTENDS]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(
+            f"unknown front-end(s) {unknown}; expected a comma-separated list of {list(FRONTENDS)}"
+        )
+    return names
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from slamgym.evaluation.bench import BenchConfig, format_tables, run_bench
+
+    out = Path(args.out)
+    if (out / "results.json").exists() and not args.force:
+        print(f"{out}/results.json exists; choose another --out or pass --force", file=sys.stderr)
+        return 1
+    config = BenchConfig(
+        scenarios=tuple(args.scenarios),
+        frontends=tuple(args.frontends),
+        laps=args.laps,
+        seed=args.seed,
+        workers=args.workers,
+        out=str(out),
+    )
+    start = time.perf_counter()
+    results = run_bench(config)
+    wall = time.perf_counter() - start
+    records = [r for res in results for r in res["records"]]
+    print("\n" + format_tables(records))
+    sim = sum(res["sim_seconds"] for res in results)
+    print(
+        f"\n{sim:.0f} s simulated in {wall:.0f} s wall with {config.workers} worker(s); "
+        f"results in {out}/"
+    )
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     names = "Static, Dynamic, Ramp15, Ramp30, SymmetricCorridor, SlipperyZone"
     parser = argparse.ArgumentParser(
@@ -88,6 +167,70 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_drive)
 
     p = sub.add_parser(
+        "bench",
+        help="run SLAM front-ends on the scenarios and print Table 4.1/4.2-style results",
+        description="Drive every scenario with the scripted teleop, feed every front-end from "
+        "the same simulation, score ATE / RTE / RRE like the seed's evaluation tool (evo) at "
+        "Δ = 10 m (Table 4.1) and Δ = 1 m (Table 4.2), and write results.json/.csv/.md, TUM "
+        "trajectories, the resolved configuration and PNG plots to --out.",
+    )
+    p.add_argument(
+        "--scenarios", type=_scenario_list, default="all", help="comma-separated names or 'all'"
+    )
+    p.add_argument(
+        "--frontends", type=_frontend_list, default="all", help="comma-separated names or 'all'"
+    )
+    p.add_argument(
+        "--laps", type=_positive_float, default=2.0, help="laps per run (2, as the seed)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="episode seed (0)")
+    p.add_argument("--out", default="bench_results", help="output folder (bench_results)")
+    p.add_argument(
+        "--workers", type=int, default=os.cpu_count() or 1, help="parallel scenarios (all cores)"
+    )
+    p.add_argument("--force", action="store_true", help="overwrite results already in --out")
+    p.set_defaults(func=cmd_bench)
+
+    p = sub.add_parser(
+        "eval",
+        help="score an estimated trajectory against the ground truth: ATE, RTE, RRE, coverage",
+        description="Evaluate EST against GT (TUM files: t x y z qx qy qz qw), as the seed's "
+        "iilabs3d-toolkit eval does with evo: associate by timestamp, ATE = RMSE of position "
+        "error after SE(3) Umeyama alignment, RTE (%) and RRE (deg/m) = mean relative "
+        "translation / rotation error over all pose pairs DELTA metres apart along the "
+        "estimate's path, divided by DELTA, without alignment. Coverage = associated / "
+        "expected poses; below --min-coverage the run is rejected.",
+    )
+    p.add_argument("gt", help="ground-truth trajectory, TUM format")
+    p.add_argument("est", help="estimated trajectory, TUM format")
+    p.add_argument(
+        "--delta",
+        type=_positive_float,
+        default=10.0,
+        help="RTE/RRE segment length in metres (10; the seed's odometry table uses 1)",
+    )
+    p.add_argument(
+        "--max-time-diff",
+        type=_positive_float,
+        default=0.01,
+        help="largest stamp difference for associating two poses, s (0.01)",
+    )
+    p.add_argument(
+        "--min-coverage",
+        type=_fraction,
+        default=MIN_COVERAGE,
+        help=f"reject runs with fewer associated poses than this share ({MIN_COVERAGE:g})",
+    )
+    p.add_argument(
+        "--pairs-from",
+        choices=("estimate", "reference"),
+        default="estimate",
+        help="whose path DELTA is measured along (estimate, evo's default)",
+    )
+    p.add_argument("--json", metavar="FILE", help="also write the result as JSON")
+    p.set_defaults(func=cmd_eval)
+
+    p = sub.add_parser(
         "bench-sim",
         help="measure the simulator's speed: real-time factor, LiDAR and camera cost",
         description="Real-time factor per scenario on one core (full LiDAR, IMU, encoders, no "
@@ -110,6 +253,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if isinstance(getattr(args, "scenarios", None), str):
         args.scenarios = _scenario_list(args.scenarios)
+    if isinstance(getattr(args, "frontends", None), str):
+        args.frontends = _frontend_list(args.frontends)
     return args.func(args)
 
 

@@ -112,7 +112,7 @@ def drive(
         if progress:
             from tqdm import tqdm
 
-            bar = tqdm(total=round(laps * 100), unit="%lap", desc=spec.name, leave=False)
+            bar = tqdm(total=round(laps * 100), unit="%lap", desc=spec.name, mininterval=2)
         t_wall = time.perf_counter()
         steps, terminated, truncated = 0, False, False
         while not (terminated or truncated):
@@ -138,8 +138,9 @@ def drive(
             if on_step is not None:
                 on_step(obs, info)
             if bar is not None:
-                bar.n = min(round(info["laps_completed"] * 100), bar.total)
-                bar.refresh()
+                advanced = min(round(info["laps_completed"] * 100), bar.total) - bar.n
+                if advanced > 0:
+                    bar.update(advanced)
         wall = time.perf_counter() - t_wall
         if bar is not None:
             bar.close()

@@ -1,0 +1,241 @@
+"""``slamgym bench``: every front-end on every scenario, scored like the seed's Tables 4.1 / 4.2.
+
+Each scenario is one simulation (scripted teleop for ``laps`` laps) feeding all front-ends
+through :class:`~slamgym.evaluation.wrappers.SlamEvaluation`; scenarios run in parallel worker
+processes. Results are scored at Δ = 10 m (Table 4.1, SLAM) and Δ = 1 m (Table 4.2, odometry).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+DELTAS = (10.0, 1.0)
+RECORD_FIELDS = (
+    "scenario",
+    "frontend",
+    "delta_m",
+    "ate_m",
+    "rte_pct",
+    "rre_deg_per_m",
+    "coverage",
+    "distance_m",
+    "seconds_per_scan",
+)
+
+
+@dataclass(frozen=True)
+class BenchConfig:
+    scenarios: tuple[str, ...]
+    frontends: tuple[str, ...]
+    laps: float = 2.0
+    seed: int = 0
+    workers: int = 2
+    out: str = "bench_results"
+
+
+def run_scenario(scenario: str, frontends: tuple[str, ...], laps: float, seed: int, slot: int):
+    """One simulation of ``scenario`` feeding every front-end; picklable results."""
+    import gymnasium as gym
+    from tqdm import tqdm
+
+    from slamgym.agents import RouteFollower
+    from slamgym.envs.registration import episode_steps
+    from slamgym.envs.scenarios import get_scenario
+    from slamgym.evaluation.frontends import make_frontend
+    from slamgym.evaluation.wrappers import SlamEvaluation
+
+    spec = get_scenario(scenario)
+    env = gym.make(spec.env_id, laps=laps, max_episode_steps=episode_steps(spec.name, laps))
+    fes = {name: make_frontend(name) for name in frontends}
+    env = SlamEvaluation(env, fes, delta_m=DELTAS[0])
+    wall = time.perf_counter()
+    obs, info = env.reset(seed=seed)
+    driver = RouteFollower(env.unwrapped)
+    bar = tqdm(
+        total=round(100 * laps), desc=f"{spec.name:<18}", unit="%lap", position=slot, mininterval=2
+    )
+    done = False
+    while not done:
+        obs, _, terminated, truncated, info = env.step(driver.act(obs, info))
+        done = terminated or truncated
+        advanced = min(round(100 * info["laps_completed"]), bar.total) - bar.n
+        if advanced > 0:
+            bar.update(advanced)
+    bar.close()
+    records = []
+    for delta in DELTAS:
+        for name, score in env.score(delta).items():
+            records.append({"scenario": spec.name, "frontend": name, "delta_m": delta, **score})
+    gt, estimates = env.trajectories()
+    result = {
+        "scenario": spec.name,
+        "records": records,
+        "ground_truth": (gt.stamps, gt.poses),
+        "estimates": {n: (t.stamps, t.poses) for n, t in estimates.items()},
+        "configs": {n: fe.config() for n, fe in fes.items()},
+        "sim_seconds": float(info["time"]),
+        "wall_seconds": time.perf_counter() - wall,
+        "laps_completed": float(info["laps_completed"]),
+    }
+    env.close()
+    return result
+
+
+def run_bench(config: BenchConfig) -> list[dict]:
+    """Run the grid, write every output file, return the per-scenario results."""
+    out = Path(config.out)
+    out.mkdir(parents=True, exist_ok=True)
+    jobs = [
+        (s, config.frontends, config.laps, config.seed, i) for i, s in enumerate(config.scenarios)
+    ]
+    workers = max(1, min(config.workers, len(jobs)))
+    start = time.perf_counter()
+    if workers == 1:
+        results = [run_scenario(*job) for job in jobs]
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(run_scenario, *zip(*jobs)))
+    wall = time.perf_counter() - start
+    write_outputs(out, config, results, wall)
+    return results
+
+
+# --- outputs --------------------------------------------------------------------------------
+def _atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: float) -> None:
+    from slamgym.evaluation.trajectory import Trajectory, write_tum
+
+    records = [
+        {k: _plain(r.get(k)) for k in RECORD_FIELDS} for res in results for r in res["records"]
+    ]
+    _atomic_write(out / "results.json", json.dumps(records, indent=2))
+    csv = [",".join(RECORD_FIELDS)] + [
+        ",".join("" if r[k] is None else str(r[k]) for k in RECORD_FIELDS) for r in records
+    ]
+    _atomic_write(out / "results.csv", "\n".join(csv) + "\n")
+    _atomic_write(out / "results.md", markdown_tables(records, config) + "\n")
+    for res in results:
+        folder = out / res["scenario"]
+        folder.mkdir(exist_ok=True)
+        write_tum(Trajectory(*res["ground_truth"]), folder / "ground_truth.tum")
+        for name, (stamps, poses) in res["estimates"].items():
+            write_tum(Trajectory(stamps, poses), folder / f"{name}.tum")
+    resolved = {
+        "bench": asdict(config),
+        "deltas_m": DELTAS,
+        "frontends": {res["scenario"]: res["configs"] for res in results},
+        "runs": {
+            res["scenario"]: {
+                "sim_seconds": res["sim_seconds"],
+                "wall_seconds": res["wall_seconds"],
+                "laps_completed": res["laps_completed"],
+            }
+            for res in results
+        },
+        "wall_seconds": wall,
+        "versions": _versions(),
+        "machine": {"cpus": os.cpu_count(), "platform": platform.platform()},
+    }
+    _atomic_write(out / "config.json", json.dumps(resolved, indent=2, default=_plain))
+    from slamgym.evaluation.plots import plot_error_vs_distance, plot_trajectories
+
+    for res in results:
+        plot_trajectories(res, out / res["scenario"] / "trajectories.png")
+    plot_error_vs_distance(results, out / "error_vs_distance.png")
+
+
+def _plain(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, tuple):
+        return list(value)
+    return value
+
+
+def _versions() -> dict:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {}
+    for pkg in ("slamgym", "mujoco", "gymnasium", "numpy", "open3d", "kiss-icp"):
+        try:
+            out[pkg] = version(pkg)
+        except PackageNotFoundError:
+            out[pkg] = None
+    return out
+
+
+def _cell(r: dict | None, with_ate: bool) -> str:
+    if r is None or r.get("rte_pct") is None or not math.isfinite(r["rte_pct"]):
+        return "–"
+    parts = [f"{r['ate_m']:.3f}"] if with_ate else []
+    parts += [f"{r['rte_pct']:.2f} %", f"{r['rre_deg_per_m']:.3f} °/m"]
+    return " / ".join(parts)
+
+
+def table(records: list[dict], delta: float, with_ate: bool) -> list[list[str]]:
+    scenarios = list(dict.fromkeys(r["scenario"] for r in records))
+    frontends = list(dict.fromkeys(r["frontend"] for r in records))
+    index = {(r["scenario"], r["frontend"]): r for r in records if r["delta_m"] == delta}
+    rows = [["front-end", *scenarios]]
+    for fe in frontends:
+        rows.append([fe, *(_cell(index.get((s, fe)), with_ate) for s in scenarios)])
+    return rows
+
+
+def _render(rows: list[list[str]], markdown: bool) -> str:
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = []
+    for k, row in enumerate(rows):
+        cells = [c.ljust(w) for c, w in zip(row, widths)]
+        lines.append(("| " + " | ".join(cells) + " |") if markdown else "  ".join(cells))
+        if k == 0:
+            sep = ["-" * w for w in widths]
+            lines.append(("| " + " | ".join(sep) + " |") if markdown else "  ".join(sep))
+    return "\n".join(lines)
+
+
+def format_tables(records: list[dict], markdown: bool = False) -> str:
+    t41 = _render(table(records, 10.0, with_ate=True), markdown)
+    t42 = _render(table(records, 1.0, with_ate=False), markdown)
+    head1 = "Table 4.1-style (Δ = 10 m): ATE m / RTE % / RRE °/m"
+    head2 = "Table 4.2-style (Δ = 1 m): RTE % / RRE °/m"
+    if markdown:
+        return f"### {head1}\n\n{t41}\n\n### {head2}\n\n{t42}"
+    return f"{head1}\n{t41}\n\n{head2}\n{t42}"
+
+
+def markdown_tables(records: list[dict], config: BenchConfig) -> str:
+    speed = _render(
+        [["front-end", *dict.fromkeys(r["scenario"] for r in records)]]
+        + [
+            [fe]
+            + [
+                f"{1e3 * r['seconds_per_scan']:.1f}"
+                for r in records
+                if r["frontend"] == fe and r["delta_m"] == DELTAS[0]
+            ]
+            for fe in dict.fromkeys(r["frontend"] for r in records)
+        ],
+        markdown=True,
+    )
+    return (
+        f"# slamgym bench: {config.laps:g} laps, seed {config.seed}\n\n"
+        + format_tables(records, markdown=True)
+        + f"\n\n### ms per scan\n\n{speed}"
+    )

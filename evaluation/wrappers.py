@@ -1,0 +1,103 @@
+"""SlamEvaluation: one simulation feeds every attached SLAM front-end and scores it at episode end.
+
+Example::
+
+    import gymnasium as gym, slamgym
+    from slamgym.evaluation import SlamEvaluation
+    from slamgym.evaluation.frontends import make_frontend
+    env = SlamEvaluation(gym.make("slamgym/Static-v0", laps=0.2),
+                         frontends={"wheel": make_frontend("wheel")}, delta_m=10.0)
+    # ... run an episode; at its end: info["slam"]["wheel"]["ate_m"], ["rte_pct"], ...
+
+Front-ends see ``obs`` and the sim time only, never ``info``: ground truth stays with the
+wrapper, which records it beside each estimate and hands both to
+:func:`slamgym.evaluation.metrics.evaluate` when the episode terminates or is truncated.
+"""
+
+from __future__ import annotations
+
+import time
+
+import gymnasium as gym
+import numpy as np
+
+from slamgym.evaluation.frontends.base import FrontendSpec
+from slamgym.evaluation.metrics import evaluate
+from slamgym.evaluation.trajectory import Trajectory
+
+RESULT_FIELDS = ("ate_m", "rte_pct", "rre_deg_per_m", "coverage", "distance_m", "n_poses")
+
+
+class SlamEvaluation(gym.Wrapper):
+    """Attach front-ends ``{name: frontend}``; at episode end ``info["slam"][name]`` holds
+    ``ate_m, rte_pct, rre_deg_per_m, coverage, distance_m, n_poses`` (Δ = ``delta_m``) and
+    ``seconds_per_scan`` (the front-end's mean update time)."""
+
+    def __init__(self, env: gym.Env, frontends: dict, delta_m: float = 10.0) -> None:
+        super().__init__(env)
+        if not frontends:
+            raise ValueError("SlamEvaluation needs at least one front-end, got none")
+        if not (np.isfinite(delta_m) and delta_m > 0):
+            raise ValueError(f"delta_m = {delta_m!r}; expected a positive distance in metres")
+        self.frontends = dict(frontends)
+        self.delta_m = float(delta_m)
+        self._stamps: list[float] = []
+        self._gt: list[np.ndarray] = []
+        self._est: dict[str, list[np.ndarray]] = {}
+        self._seconds: dict[str, float] = {}
+        self.results: dict[str, dict] = {}
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        spec = FrontendSpec.from_env(self.env.unwrapped)
+        for frontend in self.frontends.values():
+            frontend.reset(spec)
+        self._stamps, self._gt = [], []
+        self._est = {name: [] for name in self.frontends}
+        self._seconds = dict.fromkeys(self.frontends, 0.0)
+        self.results = {}
+        self._record(obs, info)
+        return obs, info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self._record(obs, info)
+        if terminated or truncated:
+            self.results = self.score(self.delta_m)
+            info["slam"] = self.results
+        return obs, reward, terminated, truncated, info
+
+    def _record(self, obs, info) -> None:
+        t = float(info["time"])
+        self._stamps.append(t)
+        self._gt.append(np.asarray(info["ground_truth"]["pose"], dtype=float).copy())
+        for name, frontend in self.frontends.items():
+            start = time.perf_counter()
+            estimate = frontend.update(obs, t)
+            self._seconds[name] += time.perf_counter() - start
+            self._est[name].append(np.asarray(estimate, dtype=float).copy())
+
+    def trajectories(self) -> tuple[Trajectory, dict[str, Trajectory]]:
+        """Ground truth (world<-base_link) and every estimate (odom<-base_link) so far."""
+        stamps = np.asarray(self._stamps)
+        gt = Trajectory(stamps, np.asarray(self._gt))
+        return gt, {name: Trajectory(stamps, np.asarray(p)) for name, p in self._est.items()}
+
+    def seconds_per_scan(self, name: str) -> float:
+        return self._seconds[name] / max(1, len(self._stamps))
+
+    def score(self, delta_m: float) -> dict[str, dict]:
+        """Metrics of every front-end against the ground truth at Δ = ``delta_m``."""
+        gt, estimates = self.trajectories()
+        out = {}
+        for name, est in estimates.items():
+            try:
+                result = evaluate(gt, est, delta_m=delta_m)
+            except ValueError as exc:  # too short for delta_m, too little coverage, ...
+                record = dict.fromkeys(RESULT_FIELDS, float("nan"))
+                record["error"] = f"{type(exc).__name__}: {exc}"
+            else:
+                record = {field: getattr(result, field) for field in RESULT_FIELDS}
+            record["seconds_per_scan"] = self.seconds_per_scan(name)
+            out[name] = record
+        return out

@@ -1,0 +1,29 @@
+import json
+
+import pytest
+
+from slamgym.evaluation.bench import RECORD_FIELDS, BenchConfig, format_tables, run_bench
+from slamgym.evaluation.trajectory import read_tum
+
+
+def test_bench_writes_every_output(tmp_path):
+    config = BenchConfig(
+        scenarios=("Static",), frontends=("wheel",), laps=0.1, seed=0, workers=1, out=str(tmp_path)
+    )
+    results = run_bench(config)
+    records = json.loads((tmp_path / "results.json").read_text())
+    assert {r["delta_m"] for r in records} == {10.0, 1.0}
+    assert all(set(RECORD_FIELDS) == set(r) for r in records)
+    gt = read_tum(tmp_path / "Static" / "ground_truth.tum")
+    est = read_tum(tmp_path / "Static" / "wheel.tum")
+    assert len(gt.stamps) == len(est.stamps) == len(results[0]["ground_truth"][0])
+    assert (tmp_path / "results.csv").read_text().startswith(",".join(RECORD_FIELDS))
+    assert "Table 4.1" in (tmp_path / "results.md").read_text()
+    resolved = json.loads((tmp_path / "config.json").read_text())
+    assert resolved["frontends"]["Static"]["wheel"]  # the front-end's configuration is kept
+    for png in (tmp_path / "Static" / "trajectories.png", tmp_path / "error_vs_distance.png"):
+        assert png.stat().st_size > 10_000
+    text = format_tables(records)
+    assert "Static" in text and "wheel" in text
+    ate = next(r["ate_m"] for r in records if r["delta_m"] == 10.0)
+    assert ate == pytest.approx(results[0]["records"][0]["ate_m"])
