@@ -1,5 +1,5 @@
-# One-command set-up: `make test` and `make drive` create .venv, install slamgym with its
-# dependencies, and install (as root, with apt-get) or check the system libraries first.
+# One-command set-up: `make bench`, `make test` and `make drive` create .venv, install slamgym
+# with its dependencies, and install (as root, with apt-get) or check the system libraries first.
 PYTHON ?= python3
 VENV ?= .venv
 CONSTRAINTS ?= constraints.txt
@@ -9,7 +9,7 @@ SCENARIO ?= all
 LAPS ?= 2
 export MUJOCO_GL ?= egl
 
-.PHONY: setup system-deps test lint drive bench-sim clean
+.PHONY: setup system-deps test lint bench drive bench-sim clean
 
 setup: $(STAMP)
 
@@ -40,6 +40,10 @@ lint: setup
 
 test: setup
 	$(BIN)/python -m pytest -q
+
+# the main job: every front-end on the six scenarios, Tables 4.1 / 4.2, files in bench_results/
+bench: setup
+	$(BIN)/slamgym bench --laps $(LAPS) --out bench_results --force
 
 drive: setup
 	$(BIN)/slamgym drive $(SCENARIO) --laps $(LAPS)

@@ -1,0 +1,14 @@
+"""SLAM evaluation: trajectories, association, alignment, evo-equal metrics, front-ends, the
+SlamEvaluation wrapper and the benchmark runner."""
+
+
+def __getattr__(name: str):
+    # the wrapper pulls in gymnasium and the front-ends; load it only when asked for
+    if name == "SlamEvaluation":
+        from slamgym.evaluation.wrappers import SlamEvaluation
+
+        return SlamEvaluation
+    raise AttributeError(f"module 'slamgym.evaluation' has no attribute {name!r}")
+
+
+__all__ = ["SlamEvaluation"]
