@@ -23,7 +23,7 @@ def test_wheel_carries_every_scene_and_the_namespace(tmp_path):
         names = set(zf.namelist())
         zf.extractall(tmp_path / "unpacked")
     packages = ("slamgym", "slamgym/envs", "slamgym/agents", "slamgym/evaluation")
-    for pkg in (*packages, "slamgym/sensors"):
+    for pkg in (*packages, "slamgym/sensors", "slamgym/evaluation/frontends"):
         assert f"{pkg}/__init__.py" in names
     assert not any(n.startswith(("envs/", "agents/", "evaluation/")) for n in names)
     for spec in SCENARIOS.values():

@@ -2,7 +2,7 @@
 
 Frames:
 
-* ``base_link``: the robot body (x forward, y left, z up), between the driven wheels on the floor.
+* ``base_link``: the robot body (x forward, y left, z up), on the driven wheels' axle.
 * ``lidar`` / ``imu`` / ``camera``: the sensors, fixed on base_link; ``FrontendSpec.extrinsics``
   holds base_link<-sensor for each.
 * ``odom``: the frame base_link had at the start of the sequence (time 0). A front-end's
