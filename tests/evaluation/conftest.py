@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import copy
-import inspect
 
 import numpy as np
 import pytest
@@ -84,8 +83,6 @@ def evo_numbers(gt: Trajectory, est: Trajectory, delta_m: float, pairs_from_refe
         ("rre", PoseRelation.rotation_angle_deg),
     ):
         kwargs = {"pairs_from_reference": True} if pairs_from_reference else {}
-        if kwargs and "pairs_from_reference" not in inspect.signature(metrics.RPE).parameters:
-            pytest.skip("this evo has no pairs_from_reference (older than the venv's 1.38)")
         rpe = metrics.RPE(
             relation,
             delta=delta_m,
