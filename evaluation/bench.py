@@ -29,6 +29,7 @@ RECORD_FIELDS = (
     "coverage",
     "distance_m",
     "seconds_per_scan",
+    "error",  # why a metric could not be computed (e.g. a path shorter than Δ), else null
 )
 
 
@@ -160,7 +161,9 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
 
 def _plain(value):
     if isinstance(value, np.generic):
-        return value.item()
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None  # JSON has no NaN: a missing figure is null (its reason is in "error")
     if isinstance(value, np.ndarray):
         return value.tolist()
     if isinstance(value, tuple):

@@ -11,7 +11,10 @@ def test_bench_writes_every_output(tmp_path):
         scenarios=("Static",), frontends=("wheel",), laps=0.1, seed=0, workers=1, out=str(tmp_path)
     )
     results = run_bench(config)
-    records = json.loads((tmp_path / "results.json").read_text())
+    def no_nan(token):
+        raise AssertionError(f"results.json holds {token}, which is not JSON")
+
+    records = json.loads((tmp_path / "results.json").read_text(), parse_constant=no_nan)
     assert {r["delta_m"] for r in records} == {10.0, 1.0}
     assert all(set(RECORD_FIELDS) == set(r) for r in records)
     gt = read_tum(tmp_path / "Static" / "ground_truth.tum")
