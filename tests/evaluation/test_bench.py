@@ -11,6 +11,7 @@ def test_bench_writes_every_output(tmp_path):
         scenarios=("Static",), frontends=("wheel",), laps=0.1, seed=0, workers=1, out=str(tmp_path)
     )
     results = run_bench(config)
+
     def no_nan(token):
         raise AssertionError(f"results.json holds {token}, which is not JSON")
 
