@@ -1,0 +1,41 @@
+"""The command line: bad input is refused with a message naming it; drive writes its report."""
+
+import json
+
+import pytest
+
+from slamgym.cli import main
+
+
+@pytest.mark.parametrize(
+    "argv, expected",
+    [
+        (["drive", "Nowhere"], "Nowhere"),
+        (["drive", "Static", "--laps", "-1"], "-1"),
+        (["drive", "Static", "--laps", "two"], "two"),
+        (["bench", "--frontends", "wheel,teleport"], "teleport"),
+        (["bench-sim", "--scenarios", "static,moon"], "moon"),
+    ],
+)
+def test_bad_arguments_name_the_value(argv, expected, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv)
+    assert exit_info.value.code == 2
+    assert expected in capsys.readouterr().err
+
+
+def test_drive_reports_and_writes_json(tmp_path, capsys):
+    out = tmp_path / "drive.json"
+    assert main(["drive", "ramp15", "--laps", "0.02", "--quiet", "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert report["scenario"] == "Ramp15" and report["laps_requested"] == 0.02
+    assert report["distance_m"] > 3.0 and report["duration_s"] > 3.0
+    assert report["encoder_distance_m"] == pytest.approx(report["distance_m"], rel=0.05)
+    assert "real-time factor" in capsys.readouterr().out
+
+
+def test_bench_refuses_to_overwrite_results(tmp_path, capsys):
+    (tmp_path / "results.json").write_text("[]")
+    assert main(["bench", "--out", str(tmp_path), "--frontends", "wheel"]) == 1
+    assert "exists" in capsys.readouterr().err
+    assert (tmp_path / "results.json").read_text() == "[]"
