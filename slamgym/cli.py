@@ -141,6 +141,19 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_scenarios(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--scenarios", type=_scenario_list, default="all", help="comma-separated names or 'all'"
+    )
+
+
+def _add_laps_and_seed(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--laps", type=_positive_float, default=2.0, help="laps, fractions allowed (2, as the seed)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="episode seed (0)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     names = "Static, Dynamic, Ramp15, Ramp30, SymmetricCorridor, SlipperyZone"
     parser = argparse.ArgumentParser(
@@ -160,8 +173,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "scenario", type=_scenario_list, help=f"one of {names}; a comma-separated list or 'all'"
     )
-    p.add_argument("--laps", type=_positive_float, default=2.0, help="laps, fractions allowed (2)")
-    p.add_argument("--seed", type=int, default=0, help="episode seed (0)")
+    _add_laps_and_seed(p)
     p.add_argument("--json", metavar="FILE", help="also write the report as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_drive)
@@ -174,16 +186,11 @@ def build_parser() -> argparse.ArgumentParser:
         "Δ = 10 m (Table 4.1) and Δ = 1 m (Table 4.2), and write results.json/.csv/.md, TUM "
         "trajectories, the resolved configuration and PNG plots to --out.",
     )
-    p.add_argument(
-        "--scenarios", type=_scenario_list, default="all", help="comma-separated names or 'all'"
-    )
+    _add_scenarios(p)
     p.add_argument(
         "--frontends", type=_frontend_list, default="all", help="comma-separated names or 'all'"
     )
-    p.add_argument(
-        "--laps", type=_positive_float, default=2.0, help="laps per run (2, as the seed)"
-    )
-    p.add_argument("--seed", type=int, default=0, help="episode seed (0)")
+    _add_laps_and_seed(p)
     p.add_argument("--out", default="bench_results", help="output folder (bench_results)")
     p.add_argument(
         "--workers", type=int, default=os.cpu_count() or 1, help="parallel scenarios (all cores)"
@@ -237,9 +244,7 @@ def build_parser() -> argparse.ArgumentParser:
         "camera), the LiDAR's ms per scan beside a plain mj_multiRay cast of the same 28,800 "
         "rays in the same run, and the camera's ms per frame. Medians of --repeats runs.",
     )
-    p.add_argument(
-        "--scenarios", type=_scenario_list, default="all", help="comma-separated names or 'all'"
-    )
+    _add_scenarios(p)
     p.add_argument("--seconds", type=_positive_float, default=20.0, help="sim seconds per run (20)")
     p.add_argument("--repeats", type=int, default=3, help="runs per scenario; medians (3)")
     p.add_argument("--camera-frames", type=int, default=10, help="camera frames to time (10)")
