@@ -16,6 +16,7 @@ the observation dict of the env and the sim time, never ``info`` or any ground t
 from __future__ import annotations
 
 import abc
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -48,6 +49,24 @@ class FrontendSpec:
     lidar_period: float
     lidar_points: LidarPoints = field(repr=False)
     imu_rate_hz: float
+
+    @classmethod
+    def nominal(cls, extrinsics: dict[str, np.ndarray], lidar_points: LidarPoints) -> FrontendSpec:
+        """The robot's data-sheet calibration (VLP-16, 4096-tick encoders, 200 Hz IMU), for data
+        that comes without an env (synthetic scans, recorded sequences)."""
+        return cls(
+            extrinsics=extrinsics,
+            wheel_radius=C.WHEEL_RADIUS,
+            wheel_base=C.WHEEL_BASE,
+            encoder_resolution=2 * math.pi / 4096,
+            lidar_rings=C.LIDAR_RINGS,
+            lidar_columns=C.LIDAR_COLUMNS,
+            lidar_min_range=C.LIDAR_MIN_RANGE,
+            lidar_max_range=C.LIDAR_MAX_RANGE,
+            lidar_period=C.LIDAR_PERIOD,
+            lidar_points=lidar_points,
+            imu_rate_hz=1.0 / C.PHYSICS_TIMESTEP,
+        )
 
     @classmethod
     def from_env(cls, env) -> FrontendSpec:

@@ -64,19 +64,7 @@ def _points(ranges):
     return DIRS[rows, cols] * ranges[rows, cols, None].astype(float), TIMES[cols], rows
 
 
-SPEC = FrontendSpec(
-    extrinsics={"lidar": T_BL},
-    wheel_radius=0.16,
-    wheel_base=0.62,
-    encoder_resolution=2 * math.pi / 4096,
-    lidar_rings=16,
-    lidar_columns=1800,
-    lidar_min_range=0.9,
-    lidar_max_range=100.0,
-    lidar_period=0.1,
-    lidar_points=_points,
-    imu_rate_hz=200.0,
-)
+SPEC = FrontendSpec.nominal({"lidar": T_BL}, _points)
 
 
 def _yaw(T):

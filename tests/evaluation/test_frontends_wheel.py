@@ -15,19 +15,8 @@ R, B = C.WHEEL_RADIUS, C.WHEEL_BASE
 
 
 def _spec() -> FrontendSpec:
-    return FrontendSpec(
-        extrinsics={"lidar": np.eye(4)},
-        wheel_radius=R,
-        wheel_base=B,
-        encoder_resolution=2 * math.pi / 4096,
-        lidar_rings=16,
-        lidar_columns=1800,
-        lidar_min_range=0.9,
-        lidar_max_range=100.0,
-        lidar_period=0.1,
-        lidar_points=lambda ranges: (np.zeros((0, 3)), np.zeros(0), np.zeros(0, int)),
-        imu_rate_hz=200.0,
-    )
+    no_points = lambda ranges: (np.zeros((0, 3)), np.zeros(0), np.zeros(0, int))  # noqa: E731
+    return FrontendSpec.nominal({"lidar": np.eye(4)}, no_points)
 
 
 def _run(wheel_rates, dt, steps):
