@@ -141,6 +141,130 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_record(args: argparse.Namespace) -> int:
+    from slamgym.rosbag import BagError
+    from slamgym.rosbag.record import record
+
+    if len(args.scenario) != 1:
+        print(f"slamgym record: error: one scenario, got {args.scenario}", file=sys.stderr)
+        return 2
+    try:
+        summary = record(
+            args.scenario[0],
+            args.out,
+            laps=args.laps,
+            seed=args.seed,
+            camera=args.camera,
+            progress=not args.quiet,
+        )
+    except BagError as exc:
+        print(f"slamgym record: error: {exc}", file=sys.stderr)
+        return 1
+    print("\n".join(summary.lines()), flush=True)
+    return 0
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    from slamgym.evaluation.bench import format_tables
+    from slamgym.rosbag import BagError
+    from slamgym.rosbag.replay import replay, write_replay_outputs
+
+    if args.out and (Path(args.out) / "results.json").exists() and not args.force:
+        msg = f"{args.out}/results.json exists; choose another --out or pass --force"
+        print(msg, file=sys.stderr)
+        return 1
+    try:
+        result = replay(args.bag, tuple(args.frontends), progress=not args.quiet)
+    except BagError as exc:
+        print(f"slamgym replay: error: {exc}", file=sys.stderr)
+        return 1
+    print("\n" + format_tables(result["records"]))
+    print(
+        f"\n{result['sim_seconds']:.0f} s of {args.bag} replayed in {result['wall_seconds']:.0f} s"
+    )
+    if args.out:
+        write_replay_outputs(args.out, result, tuple(args.frontends))
+        print(f"results in {args.out}/")
+    return 0
+
+
+def _seed_list(text: str) -> list[int]:
+    try:
+        seeds = [int(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected comma-separated integer seeds, e.g. 0,1,2"
+        ) from None
+    if not seeds or len(set(seeds)) != len(seeds):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected distinct integer seeds, e.g. 0,1,2")
+    return seeds
+
+
+def _env_kwargs(args: argparse.Namespace) -> dict:
+    kwargs = {}
+    if args.scenario is not None:
+        kwargs["scenario"] = args.scenario[0]
+    if args.pose_source != "ground_truth":
+        kwargs["pose_source"] = args.pose_source
+        kwargs["frontend"] = args.frontend
+    return kwargs
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from slamgym.agents.training import TrainConfig, train
+
+    out = Path(args.out)
+    if (out / "model.zip").exists() and not args.force:
+        print(f"{out}/model.zip exists; choose another --out or pass --force", file=sys.stderr)
+        return 1
+    config = TrainConfig(
+        env_id=args.env,
+        algo=args.algo,
+        timesteps=args.timesteps,
+        n_envs=args.n_envs,
+        seed=args.seed,
+        out=str(out),
+        checkpoint_every=args.checkpoint_every,
+        env_kwargs=_env_kwargs(args),
+        max_minutes=args.max_minutes,
+    )
+    path = train(config, progress=not args.quiet)
+    record = json.loads((out / "training.json").read_text())
+    print(
+        f"{record['timesteps_done']} steps in {record['wall_seconds']:.0f} s "
+        f"({record['steps_per_second']:.0f} steps/s); model {path}, TensorBoard logs {out}/tb"
+    )
+    return 0
+
+
+def cmd_evaluate_policy(args: argparse.Namespace) -> int:
+    from slamgym.agents.policy_eval import evaluate_agents, format_scores
+
+    agents = ([args.model] if args.model else []) + list(args.baselines)
+    if not agents:
+        print("slamgym evaluate-policy: error: no model and no baselines", file=sys.stderr)
+        return 2
+    scores = evaluate_agents(agents, args.env, args.episodes, args.seed, _env_kwargs(args))
+    print(format_scores(scores))
+    _write_json(args.json, [s.as_dict() for s in scores])
+    return 0
+
+
+def _add_navigation_env(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--env", default="slamgym/Navigate-v0", help="navigation env id (Navigate-v0)")
+    p.add_argument(
+        "--scenario", type=_scenario_list, help="scenario for slamgym/Navigate-v0 (Static)"
+    )
+    p.add_argument(
+        "--pose-source",
+        choices=("ground_truth", "slam"),
+        default="ground_truth",
+        help="where the goal's relative position comes from (ground_truth)",
+    )
+    p.add_argument("--frontend", default="wheel", help="front-end for --pose-source slam (wheel)")
+    p.add_argument("--seed", type=int, default=0, help="seed (0)")
+
+
 def _add_scenarios(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--scenarios", type=_scenario_list, default="all", help="comma-separated names or 'all'"
@@ -250,6 +374,38 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--camera-frames", type=int, default=10, help="camera frames to time (10)")
     p.add_argument("--json", metavar="FILE", help="also write the results as JSON")
     p.set_defaults(func=cmd_bench_sim)
+
+    p = sub.add_parser(
+        "record",
+        help="record a scenario's episode to a ROS 2 bag (MCAP) with the seed's topics",
+        description="Drive SCENARIO with the scripted teleop and write a rosbag2 bag (MCAP "
+        "storage) to OUT with the seed's Table 3.1 topics, stamped with sim time: /scan "
+        "(PointCloud2: x y z intensity ring time range, 10 Hz), /camera/compressed (JPEG, "
+        "30 Hz, with --camera), /imu/data (200 Hz), /odom (wheel odometry), /ground_truth/odom, "
+        "/joint_states (encoder angles), /tf, /tf_static, /clock; plus OUT/ground_truth.tum and "
+        "OUT/slamgym.json. Written to OUT.partial until complete; never overwrites OUT.",
+    )
+    p.add_argument("scenario", type=_scenario_list, help=f"one of {names}")
+    p.add_argument("out", help="bag folder to create (must not exist)")
+    _add_laps_and_seed(p)
+    p.add_argument("--camera", action="store_true", help="also record the camera (slower)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_record)
+
+    p = sub.add_parser(
+        "replay",
+        help="run front-ends on a recorded bag and print the bench tables",
+        description="Stream BAG (slamgym's topic layout) through the SlamEnv interface into "
+        "the front-ends and score them as `slamgym bench` does (Δ = 10 m and 1 m).",
+    )
+    p.add_argument("bag", help="bag folder written by `slamgym record`")
+    p.add_argument(
+        "--frontends", type=_frontend_list, default="all", help="comma-separated names or 'all'"
+    )
+    p.add_argument("--out", help="also write results.json/.csv/.md, TUM files and plots here")
+    p.add_argument("--force", action="store_true", help="overwrite results already in --out")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_replay)
     return parser
 
 

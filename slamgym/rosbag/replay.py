@@ -1,0 +1,82 @@
+"""``slamgym replay``: front-ends on a recorded bag, scored and tabulated as ``slamgym bench``.
+
+The bag streams through :class:`~slamgym.envs.replay_env.BagReplayEnv` into
+:class:`~slamgym.evaluation.wrappers.SlamEvaluation`, exactly as a live simulation would, so a
+bag recorded with ``slamgym record`` scores what the run that recorded it scored.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+
+def replay(bag: str | os.PathLike, frontends: tuple[str, ...], progress: bool = True) -> dict:
+    """Run ``frontends`` on ``bag``; a result dict as ``bench.run_scenario`` returns."""
+    import numpy as np
+    from tqdm import tqdm
+
+    from slamgym.envs.replay_env import BagReplayEnv
+    from slamgym.evaluation.bench import DELTAS
+    from slamgym.evaluation.frontends import make_frontend
+    from slamgym.evaluation.wrappers import SlamEvaluation
+
+    base = BagReplayEnv(bag)
+    fes = {name: make_frontend(name) for name in frontends}
+    env = SlamEvaluation(base, fes, delta_m=DELTAS[0])
+    seed = base.bag.metadata.get("seed")
+    wall = time.perf_counter()
+    try:
+        obs, info = env.reset()
+        action = np.zeros(2, np.float32)
+        done = False
+        with tqdm(
+            total=base.bag.n_scans,
+            desc=base.scenario,
+            unit="scan",
+            disable=not progress,
+            mininterval=2,
+        ) as bar:
+            while not done:
+                obs, _, terminated, truncated, info = env.step(action)
+                done = terminated or truncated
+                bar.update(1)
+        records = [
+            {"scenario": base.scenario, "frontend": name, "seed": seed, "delta_m": d, **score}
+            for d in DELTAS
+            for name, score in env.score(d).items()
+        ]
+        gt, estimates = env.trajectories()
+        return {
+            "scenario": base.scenario,
+            "seed": seed,
+            "records": records,
+            "ground_truth": (gt.stamps, gt.poses),
+            "estimates": {n: (t.stamps, t.poses) for n, t in estimates.items()},
+            "configs": {n: fe.config() for n, fe in fes.items()},
+            "sim_seconds": float(info["time"]),
+            "wall_seconds": time.perf_counter() - wall,
+            "laps_completed": base.bag.metadata.get("laps_completed"),
+            "bag": str(bag),
+        }
+    finally:
+        env.close()
+
+
+def write_replay_outputs(out: str | os.PathLike, result: dict, frontends: tuple[str, ...]) -> None:
+    """results.json/.csv/.md, TUM files and plots, as ``slamgym bench`` writes them."""
+    from slamgym.evaluation.bench import BenchConfig, write_outputs
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    laps = result.get("laps_completed") or 0.0
+    config = BenchConfig(
+        scenarios=(result["scenario"],),
+        frontends=tuple(frontends),
+        laps=float(laps),
+        seed=int(result["seed"] or 0),
+        workers=1,
+        out=str(out),
+    )
+    write_outputs(out, config, [result], result["wall_seconds"])
