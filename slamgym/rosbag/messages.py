@@ -238,6 +238,11 @@ class ImuCovariance:
         filter's error (yaw drifts with the gyro bias) has no fixed variance."""
         return cls(0.0, config.gyro_noise_std**2, config.accel_noise_std**2)
 
+    def __post_init__(self) -> None:
+        # the 3x3 row-major arrays the messages carry, built once (200 messages a second)
+        for name in ("orientation", "angular_velocity", "linear_acceleration"):
+            object.__setattr__(self, f"_{name}", _diag(getattr(self, name)))
+
 
 def _diag(v: float) -> np.ndarray:
     return np.diag([v, v, v]).ravel().astype(np.float64)
@@ -249,11 +254,11 @@ def imu(ns: int, sample: np.ndarray, cov: ImuCovariance):
     return T["sensor_msgs/msg/Imu"](
         header=_header(ns, SENSOR_FRAMES["imu"]),
         orientation=_quat_wxyz(s[6:10]),
-        orientation_covariance=_diag(cov.orientation),
+        orientation_covariance=cov._orientation,
         angular_velocity=_vector(s[0:3]),
-        angular_velocity_covariance=_diag(cov.angular_velocity),
+        angular_velocity_covariance=cov._angular_velocity,
         linear_acceleration=_vector(s[3:6]),
-        linear_acceleration_covariance=_diag(cov.linear_acceleration),
+        linear_acceleration_covariance=cov._linear_acceleration,
     )
 
 
@@ -266,13 +271,18 @@ def imu_sample(msg) -> np.ndarray:
 # --- LiDAR ---------------------------------------------------------------------------------
 def point_cloud(ns: int, points, times, rings, ranges, intensity):
     """A revolution as sensor_msgs/PointCloud2 (``POINT_DTYPE`` layout, unorganised, dense)."""
-    n = len(points)
-    cloud = np.empty(n, POINT_DTYPE)
+    cloud = np.empty(len(points), POINT_DTYPE)
     cloud["x"], cloud["y"], cloud["z"] = points[:, 0], points[:, 1], points[:, 2]
     cloud["intensity"] = intensity
     cloud["ring"] = rings
     cloud["time"] = times
     cloud["range"] = ranges
+    return point_cloud_message(ns, cloud)
+
+
+def point_cloud_message(ns: int, cloud: np.ndarray):
+    """sensor_msgs/PointCloud2 of a ``POINT_DTYPE`` array (stamp = the revolution's start)."""
+    n = len(cloud)
     return T["sensor_msgs/msg/PointCloud2"](
         header=_header(ns, SENSOR_FRAMES["lidar"]),
         height=1,

@@ -98,6 +98,14 @@ class BagRecorder:
         self.spec = FrontendSpec.from_env(self.env)
         self.wheel_odometry = WheelOdometry()
         self.imu_cov = M.ImuCovariance.from_config(self.env.imu.config)
+        lidar = self.env.lidar.config  # per cell, row-major: direction, firing time, ring
+        self._directions = [np.ascontiguousarray(d) for d in lidar.directions().reshape(-1, 3).T]
+        self._cells = np.zeros(lidar.rings * lidar.columns, M.POINT_DTYPE)
+        self._cells["time"] = np.tile(lidar.column_times, lidar.rings)
+        self._cells["ring"] = np.repeat(np.arange(lidar.rings), lidar.columns)
+        self._points = np.empty_like(self._cells)
+        self._cell_words = self._cells.view(np.uint32).reshape(len(self._cells), -1)
+        self._product = np.empty(len(self._cells))
         self.writer: Writer | None = None
         self.connections: dict = {}
         self.steps = 0
@@ -162,15 +170,26 @@ class BagRecorder:
         for t, image in info.get("camera_frames", ()):
             ns = M.to_ns(t)
             self._write(M.CAMERA, ns, M.compressed_image(ns, image))
-        ranges = obs["lidar"]
-        points, times, rings = self.env.lidar_points(ranges)
-        hit = ranges > 0
-        cloud = M.point_cloud(
-            start, points, times, rings, ranges[hit], self.env.lidar_intensity(ranges)[hit]
-        )
-        self._write(M.SCAN, end, cloud)
+        self._write(M.SCAN, end, self._cloud(start, obs["lidar"]))
         self._states(obs, info, end)
         self.steps += 1
+
+    def _cloud(self, ns: int, ranges: np.ndarray):
+        """/scan: the points of ``env.lidar_points(ranges)`` (tested equal), built in a reused
+        per-cell buffer whose ring and time columns never change (this runs 10 times a second)."""
+        r = ranges.ravel()
+        cells = self._cells
+        for axis, direction in zip("xyz", self._directions):
+            np.multiply(direction, r, out=self._product, dtype=np.float64)
+            cells[axis] = self._product
+        cells["range"] = r
+        cells["intensity"] = self.env.lidar_intensity(ranges).ravel()
+        idx = np.flatnonzero(r)
+        # gather whole 28-byte records as rows of uint32 (np.take on a structured dtype is ~20x
+        # slower); the bytes are the same
+        words = self._points.view(np.uint32).reshape(len(cells), -1)
+        np.take(self._cell_words, idx, axis=0, out=words[: len(idx)])
+        return M.point_cloud_message(ns, self._points[: len(idx)])
 
     def _states(self, obs: dict, info: dict, ns: int) -> None:
         """Encoders, wheel odometry (+ /tf) and ground truth at the end of a step."""
