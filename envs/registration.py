@@ -1,4 +1,8 @@
-"""Registers one Gymnasium id per scenario: ``slamgym/<Name>-v0`` -> SlamEnv(scenario=Name)."""
+"""Registers one Gymnasium id per scenario: ``slamgym/<Name>-v0`` -> SlamEnv(scenario=Name).
+
+The navigation task: ``slamgym/Navigate-v0`` -> NavigateEnv (``scenario=`` keyword, Static by
+default) and one ``slamgym/Navigate<Name>-v0`` per scenario.
+"""
 
 from __future__ import annotations
 
@@ -28,3 +32,23 @@ def register_envs() -> None:
             kwargs={"scenario": name},
             max_episode_steps=episode_steps(name, 2.0),
         )
+    register_navigation_envs()
+
+
+NAVIGATE_ID = "slamgym/Navigate-v0"
+
+
+def navigation_env_ids() -> list[str]:
+    """``slamgym/Navigate-v0`` then ``slamgym/Navigate<Name>-v0`` for every scenario."""
+    return [NAVIGATE_ID] + [f"slamgym/Navigate{name}-v0" for name in SCENARIOS]
+
+
+def register_navigation_envs() -> None:
+    """NavigateEnv ids; its own ``max_steps`` truncates episodes (no TimeLimit wrapper)."""
+    entry = "slamgym.envs.navigate:NavigateEnv"
+    if NAVIGATE_ID not in gym.registry:
+        gym.register(id=NAVIGATE_ID, entry_point=entry)
+    for name in SCENARIOS:
+        env_id = f"slamgym/Navigate{name}-v0"
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point=entry, kwargs={"scenario": name})

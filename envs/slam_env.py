@@ -85,6 +85,9 @@ class SlamEnv(gym.Env):
     4096), ``camera_config`` (:class:`CameraConfig`), ``lidar_threads`` (Embree threads, 1),
     ``render_mode`` (``"rgb_array"``: a chase view).
 
+    **Reset options**: ``start_pose`` = (x m, y m, yaw rad) starts the robot there instead of on
+    ``route[0]`` facing ``route[1]`` (used by ``slamgym/Navigate-v0``).
+
     **Version history**: v0, first release.
     """
 
@@ -213,9 +216,13 @@ class SlamEnv(gym.Env):
         mujoco.mj_resetData(m, d)
         start = np.asarray(self.route[0], dtype=float)
         ahead = np.asarray(self.route[1], dtype=float) - start
+        yaw = math.atan2(ahead[1], ahead[0])
+        if options and options.get("start_pose") is not None:  # the navigation task's start
+            x, y, yaw = _start_pose(options["start_pose"])
+            start = np.array([x, y])
         q = self._free_qpos
         d.qpos[q : q + 3] = [start[0], start[1], C.WHEEL_RADIUS]
-        d.qpos[q + 3 : q + 7] = yaw_quat(math.atan2(ahead[1], ahead[0]))
+        d.qpos[q + 3 : q + 7] = yaw_quat(yaw)
         self._place_pedestrians(0.0)
         # let the contacts settle before the sequence starts at t = 0
         for _ in range(100):
@@ -394,3 +401,14 @@ class SlamEnv(gym.Env):
         if self._viewer is not None:
             self._viewer.close()
             self._viewer = None
+
+
+def _start_pose(value) -> tuple[float, float, float]:
+    """``options["start_pose"]`` of :meth:`SlamEnv.reset`: (x m, y m, yaw rad) on the floor."""
+    try:
+        x, y, yaw = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"start_pose = {value!r}; expected (x m, y m, yaw rad)") from None
+    if not all(math.isfinite(v) for v in (x, y, yaw)):
+        raise ValueError(f"start_pose = {value!r}; expected finite (x m, y m, yaw rad)")
+    return x, y, yaw

@@ -1,8 +1,9 @@
 """``slamgym bench``: every front-end on every scenario, scored like the seed's Tables 4.1 / 4.2.
 
-Each scenario is one simulation (scripted teleop for ``laps`` laps) feeding all front-ends
-through :class:`~slamgym.evaluation.wrappers.SlamEvaluation`; scenarios run in parallel worker
-processes. Results are scored at Δ = 10 m (Table 4.1, SLAM) and Δ = 1 m (Table 4.2, odometry).
+Each (scenario, seed) is one simulation (scripted teleop for ``laps`` laps) feeding all
+front-ends through :class:`~slamgym.evaluation.wrappers.SlamEvaluation`; the simulations run in
+parallel worker processes, or as Ray tasks (``ray``, see ``slamgym.evaluation.ray_runner``).
+Results are scored at Δ = 10 m (Table 4.1, SLAM) and Δ = 1 m (Table 4.2, odometry).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ DELTAS = (10.0, 1.0)
 RECORD_FIELDS = (
     "scenario",
     "frontend",
+    "seed",
     "delta_m",
     "ate_m",
     "rte_pct",
@@ -41,6 +43,12 @@ class BenchConfig:
     seed: int = 0
     workers: int = 2
     out: str = "bench_results"
+    seeds: tuple[int, ...] = ()  # the seed axis of the grid; empty = (seed,)
+    ray: str | None = None  # run on Ray: "local" starts one here, else a cluster address
+
+    @property
+    def seed_list(self) -> tuple[int, ...]:
+        return tuple(self.seeds) or (self.seed,)
 
 
 def run_scenario(scenario: str, frontends: tuple[str, ...], laps: float, seed: int, slot: int):
@@ -75,10 +83,13 @@ def run_scenario(scenario: str, frontends: tuple[str, ...], laps: float, seed: i
     records = []
     for delta in DELTAS:
         for name, score in env.score(delta).items():
-            records.append({"scenario": spec.name, "frontend": name, "delta_m": delta, **score})
+            records.append(
+                {"scenario": spec.name, "frontend": name, "seed": seed, "delta_m": delta, **score}
+            )
     gt, estimates = env.trajectories()
     result = {
         "scenario": spec.name,
+        "seed": seed,
         "records": records,
         "ground_truth": (gt.stamps, gt.poses),
         "estimates": {n: (t.stamps, t.poses) for n, t in estimates.items()},
@@ -95,12 +106,15 @@ def run_bench(config: BenchConfig) -> list[dict]:
     """Run the grid, write every output file, return the per-scenario results."""
     out = Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
-    jobs = [
-        (s, config.frontends, config.laps, config.seed, i) for i, s in enumerate(config.scenarios)
-    ]
+    grid = [(s, seed) for s in config.scenarios for seed in config.seed_list]
+    jobs = [(s, config.frontends, config.laps, seed, i) for i, (s, seed) in enumerate(grid)]
     workers = max(1, min(config.workers, len(jobs)))
     start = time.perf_counter()
-    if workers == 1:
+    if config.ray is not None:
+        from slamgym.evaluation.ray_runner import run_on_ray
+
+        results = run_on_ray(run_scenario, jobs, None if config.ray == "local" else config.ray)
+    elif workers == 1:
         results = [run_scenario(*job) for job in jobs]
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
@@ -130,8 +144,8 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
     _atomic_write(out / "results.csv", "\n".join(csv) + "\n")
     _atomic_write(out / "results.md", markdown_tables(records, config) + "\n")
     for res in results:
-        folder = out / res["scenario"]
-        folder.mkdir(exist_ok=True)
+        folder = _folder(out, config, res)
+        folder.mkdir(parents=True, exist_ok=True)
         write_tum(Trajectory(*res["ground_truth"]), folder / "ground_truth.tum")
         for name, (stamps, poses) in res["estimates"].items():
             write_tum(Trajectory(stamps, poses), folder / f"{name}.tum")
@@ -140,7 +154,7 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
         "deltas_m": DELTAS,
         "frontends": {res["scenario"]: res["configs"] for res in results},
         "runs": {
-            res["scenario"]: {
+            _run_key(config, res): {
                 "sim_seconds": res["sim_seconds"],
                 "wall_seconds": res["wall_seconds"],
                 "laps_completed": res["laps_completed"],
@@ -155,8 +169,26 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
     from slamgym.evaluation.plots import plot_error_vs_distance, plot_trajectories
 
     for res in results:
-        plot_trajectories(res, out / res["scenario"] / "trajectories.png")
+        plot_trajectories(res, _folder(out, config, res) / "trajectories.png")
     plot_error_vs_distance(results, out / "error_vs_distance.png")
+
+
+def _folder(out: Path, config: BenchConfig, res: dict) -> Path:
+    """``out/<scenario>``; ``out/<scenario>/seed_<n>`` when the grid has several seeds."""
+    if len(config.seed_list) == 1:
+        return out / res["scenario"]
+    return out / res["scenario"] / f"seed_{res['seed']}"
+
+
+def _run_key(config: BenchConfig, res: dict) -> str:
+    if len(config.seed_list) == 1:
+        return res["scenario"]
+    return f"{res['scenario']}/seed_{res['seed']}"
+
+
+def _column(r: dict, seeds: set) -> str:
+    """A table column: the scenario, with its seed when the records hold several seeds."""
+    return r["scenario"] if len(seeds) <= 1 else f"{r['scenario']} s{r.get('seed')}"
 
 
 def _plain(value):
@@ -192,9 +224,10 @@ def _cell(r: dict | None, with_ate: bool) -> str:
 
 
 def table(records: list[dict], delta: float, with_ate: bool) -> list[list[str]]:
-    scenarios = list(dict.fromkeys(r["scenario"] for r in records))
+    seeds = {r.get("seed") for r in records}
+    scenarios = list(dict.fromkeys(_column(r, seeds) for r in records))
     frontends = list(dict.fromkeys(r["frontend"] for r in records))
-    index = {(r["scenario"], r["frontend"]): r for r in records if r["delta_m"] == delta}
+    index = {(_column(r, seeds), r["frontend"]): r for r in records if r["delta_m"] == delta}
     rows = [["front-end", *scenarios]]
     for fe in frontends:
         rows.append([fe, *(_cell(index.get((s, fe)), with_ate) for s in scenarios)])
@@ -224,8 +257,9 @@ def format_tables(records: list[dict], markdown: bool = False) -> str:
 
 
 def markdown_tables(records: list[dict], config: BenchConfig) -> str:
+    seeds = {r.get("seed") for r in records}
     speed = _render(
-        [["front-end", *dict.fromkeys(r["scenario"] for r in records)]]
+        [["front-end", *dict.fromkeys(_column(r, seeds) for r in records)]]
         + [
             [fe]
             + [
@@ -238,7 +272,7 @@ def markdown_tables(records: list[dict], config: BenchConfig) -> str:
         markdown=True,
     )
     return (
-        f"# slamgym bench: {config.laps:g} laps, seed {config.seed}\n\n"
+        f"# slamgym bench: {config.laps:g} laps, seed {', '.join(map(str, config.seed_list))}\n\n"
         + format_tables(records, markdown=True)
         + f"\n\n### ms per scan\n\n{speed}"
     )

@@ -1,5 +1,5 @@
-"""The ``slamgym`` command line: ``slamgym drive``, ``slamgym eval``, ``slamgym bench-sim``
-(``--help`` on each)."""
+"""The ``slamgym`` command line: ``slamgym drive``, ``slamgym eval``, ``slamgym bench``,
+``slamgym bench-sim``, ``slamgym train``, ``slamgym evaluate-policy`` (``--help`` on each)."""
 
 from __future__ import annotations
 
@@ -127,6 +127,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
         seed=args.seed,
         workers=args.workers,
         out=str(out),
+        seeds=tuple(args.seeds or ()),
+        ray=args.ray,
     )
     start = time.perf_counter()
     results = run_bench(config)
@@ -320,6 +322,19 @@ def build_parser() -> argparse.ArgumentParser:
         "--workers", type=int, default=os.cpu_count() or 1, help="parallel scenarios (all cores)"
     )
     p.add_argument("--force", action="store_true", help="overwrite results already in --out")
+    p.add_argument(
+        "--seeds",
+        type=_seed_list,
+        help="comma-separated seeds: the grid's seed axis (overrides --seed); records get 'seed'",
+    )
+    p.add_argument(
+        "--ray",
+        nargs="?",
+        const="local",
+        metavar="ADDRESS",
+        help="run the scenario x seed grid as Ray tasks: a local Ray without ADDRESS (or the "
+        "cluster in $RAY_ADDRESS), 'auto' or 'ray://host:10001' for a cluster (extra 'ray')",
+    )
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser(
@@ -406,6 +421,48 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="overwrite results already in --out")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser(
+        "train",
+        help="train a navigation policy (PPO or SAC, stable-baselines3) on slamgym/Navigate-v0",
+        description="Train on a navigation env with --n-envs worker processes (SubprocVecEnv). "
+        "Writes TensorBoard logs (--out/tb: tensorboard --logdir OUT/tb), checkpoints, "
+        "model.zip and training.json (configuration, steps, wall time) to --out.",
+    )
+    _add_navigation_env(p)
+    p.add_argument("--algo", choices=("ppo", "sac"), default="ppo", help="algorithm (ppo)")
+    p.add_argument("--timesteps", type=int, default=1_000_000, help="env steps (1,000,000)")
+    p.add_argument("--n-envs", type=int, default=2, help="parallel env processes (2)")
+    p.add_argument(
+        "--checkpoint-every", type=int, default=100_000, help="env steps between checkpoints"
+    )
+    p.add_argument(
+        "--max-minutes", type=_positive_float, help="stop after this much wall time (none)"
+    )
+    p.add_argument("--out", default="runs/navigate", help="output folder (runs/navigate)")
+    p.add_argument("--force", action="store_true", help="overwrite a model already in --out")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser(
+        "evaluate-policy",
+        help="score a trained policy against random and scripted baselines on navigation",
+        description="Run --episodes episodes (reset seeds SEED, SEED+1, ...: the same starts "
+        "and goals for every agent) and report success rate, collision and time-out rates, "
+        "mean path length of successful episodes and SPL. Baselines: 'random' (uniform "
+        "actions) and 'scripted' (the GoalSeeker gap follower, same observation as a policy).",
+    )
+    p.add_argument("model", nargs="?", help="SB3 model .zip from slamgym train (optional)")
+    _add_navigation_env(p)
+    p.add_argument("--episodes", type=int, default=100, help="episodes per agent (100)")
+    p.add_argument(
+        "--baselines",
+        type=lambda t: [b for b in t.split(",") if b],
+        default=["random", "scripted"],
+        help="comma-separated baselines to score too (random,scripted; '' for none)",
+    )
+    p.add_argument("--json", metavar="FILE", help="also write the scores as JSON")
+    p.set_defaults(func=cmd_evaluate_policy)
     return parser
 
 

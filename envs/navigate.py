@@ -1,0 +1,465 @@
+"""NavigateEnv: drive the SlamEnv robot to goals drawn in the free space of a scenario's hall."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from slamgym import constants as C
+from slamgym.envs.free_space import FreeSpace, scenario_free_space
+from slamgym.envs.slam_env import SlamEnv
+from slamgym.physics import check_physics
+from slamgym.transforms import rpy_from_mat
+
+#: the VLP-16 rings cast for the scan (deg): the four lowest-looking of the sensor's 16; the
+#: upper rings only see what is taller than the sensor (0.96 m), which the lower ones see too
+SCAN_RINGS_DEG = (-15.0, -11.0, -7.0, -3.0)
+#: metres of clearance added to the robot's bounding radius when drawing starts and goals
+SPAWN_MARGIN = 0.15
+#: a contact whose normal is closer than this to vertical is support (floor, ramp), not a hit
+SUPPORT_NORMAL_Z = math.cos(math.radians(45.0))
+
+
+class NavigateEnv(gym.Env):
+    """Point-goal navigation in the iiLab-like hall with the SlamEnv robot and physics.
+
+    Each episode starts the robot at a random pose in free space and draws a goal in free space
+    ``goal_distance`` metres away (straight line); the robot must drive there without touching
+    anything. Physics is exactly :class:`~slamgym.envs.slam_env.SlamEnv`'s (same scene, robot,
+    motors, 5 ms timestep, 20 substeps per 0.1 s step); what is lighter is the sensing: no IMU, no
+    camera, and instead of the 28,800-ray spinning VLP-16 scan a 360-beam laser scan cast at the
+    end of each step (see *Speed* below). ``env.unwrapped.sim`` is the underlying SlamEnv.
+
+    **Action** ``Box(2,) float32`` in [-1, 1], scaled to ``cmd_vel`` and clipped:
+
+    ====  ==========================  ==============================  =====
+    idx   meaning                     maps to                         unit
+    ====  ==========================  ==============================  =====
+    0     linear velocity             ``a0 * max_linear_speed`` (1.0)  m/s
+    1     angular velocity            ``a1 * max_angular_speed`` (1.5) rad/s
+    ====  ==========================  ==============================  =====
+
+    **Observation** ``Box(365,) float32``:
+
+    ==========  ====================================================================  ========
+    index       content                                                               range
+    ==========  ====================================================================  ========
+    0 … 359     laser scan: beam k looks k degrees counter-clockwise from the robot's   [0, 1]
+                forward axis; horizontal range to the nearest return / ``scan_range``
+                (10 m); 1 = nothing within range. Built like ROS
+                ``pointcloud_to_laserscan``: the VLP-16 rings ``scan_rings_deg`` (-15,
+                -11, -7, -3°) are cast from the sensor at 1° azimuth steps, returns
+                outside the sensor's 0.9-100 m range or lower than 5 cm (the floor) or
+                higher than 1.3 m (what the robot passes under) are dropped, and each
+                beam keeps the nearest return over the rings. Range noise is the
+                LiDAR's (σ = 2 cm). The VLP-16 does not see below -15°: an obstacle
+                lower than the robot's body is invisible within ~2-3.5 m.
+    360         distance to the goal / ``scan_range``                                 [0, ∞)
+    361, 362    cos, sin of the goal's bearing in base_link (0 = straight ahead)      [-1, 1]
+    363         linear velocity / ``max_linear_speed``, from the wheel encoders        ℝ
+    364         angular velocity / ``max_angular_speed``, from the wheel encoders      ℝ
+    ==========  ====================================================================  ========
+
+    With ``pose_source="ground_truth"`` (default) entries 360-362 come from the simulator's
+    pose; with ``pose_source="slam"`` from the estimate of the SLAM front-end ``frontend``
+    (a registry name, e.g. ``"wheel"``, ``"kiss-icp"``): the front-end sees the robot's sensor
+    observation only, its odom frame is the start pose, and the robot knows where it started
+    (goal and start pose are in the world frame), so the goal is placed with
+    ``world<-start @ odom<-base_link (estimate)``. Drift then misleads the policy as it would a
+    real robot. The ``wheel`` front-end only reads the encoders, which the light step provides;
+    any other front-end gets SlamEnv's full sensor step (VLP-16 scan, IMU: ~100 steps/s).
+
+    **Reward** (per step): ``progress_weight`` × metres the true distance to the goal shrank
+    (1.0) − ``time_penalty`` (0.01); plus ``goal_reward`` (+10) on reaching the goal and
+    −``collision_penalty`` (10) on a collision. Reward and episode end always use the true pose
+    (the simulator's privilege; the policy only sees the observation).
+
+    **Episode end**: terminated when the base_link origin is within ``goal_tolerance`` (0.5 m)
+    of the goal (``info["is_success"]``), on a collision (``info["collision"]``: a contact of a
+    robot collision geom, group 3, with a static geom, group 0, whose normal is more than 45°
+    from vertical, i.e. a push rather than support by the floor or a ramp, checked at the end of
+    the step; or, in Dynamic, a pedestrian's body closer than its radius to the robot's
+    collision boxes) or when the robot tips over (roll or pitch > 60°); truncated after
+    ``max_steps`` (300 steps = 30 s). A diverged simulation raises ``PhysicsError``.
+
+    **Info**: ``time`` (s), ``ground_truth`` (as SlamEnv: ``pose`` 4×4 world<-base_link,
+    velocities), ``goal`` (2,) world xy (m), ``goal_distance_m`` (true), ``is_success``,
+    ``collision``, ``collision_with`` (geom name or None), ``path_length_m`` (ground-truth
+    metres driven this episode), ``pose_estimate`` (4×4 world<-base_link the observation used).
+
+    **Speed** (``benchmarks/bench_navigate.py``, one core): the 20 physics substeps cost
+    ~0.3 ms per step and the 4 × 360 = 1,440-ray Embree cast ~0.2 ms; the other terms
+    (contacts, transforms, observation) are small. 1,440 rays are 1/20 of the full scan; the
+    physics is not reduced (fewer substeps or a longer timestep would change the robot's
+    dynamics, which SlamEnv's 5 ms step was validated with). The scan is cast at the step's end
+    pose (no motion distortion, unlike SlamEnv's spinning scan). In Dynamic the pedestrians are
+    moved every substep as in SlamEnv and cast with MuJoCo's ray functions.
+
+    **Reset options**: ``start_pose`` (x m, y m, yaw rad) and ``goal`` (x m, y m) replace the
+    drawn ones (world frame; not checked against free space).
+
+    **Arguments**: ``scenario`` ("Static", ...), ``goal_distance`` ((min, max) m, (2, 8)),
+    ``goal_tolerance`` (m, 0.5), ``max_steps`` (300), ``max_linear_speed`` (m/s, 1.0, at most
+    1.5), ``max_angular_speed`` (rad/s, 1.5, at most 1.5), ``scan_range`` (m, 10),
+    ``scan_rings_deg`` (VLP-16 ring elevations), ``scan_noise_std`` (m, the LiDAR's 0.02 when
+    None), ``pose_source`` ("ground_truth" | "slam"),
+    ``frontend`` (registry name, "wheel"), ``progress_weight``, ``time_penalty``,
+    ``goal_reward``, ``collision_penalty``.
+
+    **Version history**: v0, first release.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        scenario: str = "Static",
+        goal_distance: tuple[float, float] = (2.0, 8.0),
+        goal_tolerance: float = 0.5,
+        max_steps: int = 300,
+        max_linear_speed: float = 1.0,
+        max_angular_speed: float = 1.5,
+        scan_range: float = 10.0,
+        scan_rings_deg: tuple[float, ...] = SCAN_RINGS_DEG,
+        scan_noise_std: float | None = None,
+        pose_source: str = "ground_truth",
+        frontend: str = "wheel",
+        progress_weight: float = 1.0,
+        time_penalty: float = 0.01,
+        goal_reward: float = 10.0,
+        collision_penalty: float = 10.0,
+        render_mode: str | None = None,
+    ) -> None:
+        lo, hi = _pair(goal_distance, "goal_distance")
+        _positive(goal_tolerance, "goal_tolerance")
+        _positive(scan_range, "scan_range")
+        if not (isinstance(max_steps, int) and max_steps >= 1):
+            raise ValueError(f"max_steps = {max_steps!r}; expected an integer >= 1")
+        if not 0 < max_linear_speed <= C.MAX_LINEAR_SPEED:
+            raise ValueError(
+                f"max_linear_speed = {max_linear_speed!r}; expected (0, {C.MAX_LINEAR_SPEED}] m/s"
+            )
+        if not 0 < max_angular_speed <= C.MAX_ANGULAR_SPEED:
+            raise ValueError(
+                f"max_angular_speed = {max_angular_speed!r}; expected (0, "
+                f"{C.MAX_ANGULAR_SPEED}] rad/s"
+            )
+        if pose_source not in ("ground_truth", "slam"):
+            raise ValueError(f"pose_source = {pose_source!r}; expected 'ground_truth' or 'slam'")
+        self.sim = SlamEnv(scenario=scenario, camera=False, render_mode=render_mode)
+        self.render_mode = render_mode
+        self.goal_distance = (lo, hi)
+        self.goal_tolerance = float(goal_tolerance)
+        self.max_steps = max_steps
+        self.speed_scale = np.array([max_linear_speed, max_angular_speed])
+        self.scan_range = float(scan_range)
+        self.pose_source = pose_source
+        self.weights = (progress_weight, time_penalty, goal_reward, collision_penalty)
+        self.frontend = None
+        self._full_sensing = False
+        if pose_source == "slam":
+            from slamgym.evaluation.frontends import FrontendSpec, make_frontend
+
+            self.frontend = make_frontend(frontend)
+            self._frontend_spec = FrontendSpec.from_env(self.sim)
+            self._full_sensing = frontend != "wheel"
+
+        if scan_noise_std is not None and not (
+            isinstance(scan_noise_std, int | float) and scan_noise_std >= 0
+        ):
+            raise ValueError(f"scan_noise_std = {scan_noise_std!r}; expected a number >= 0 (m)")
+        self._scan_noise = scan_noise_std
+        m = self.sim.model
+        self._robot_footprint()
+        self.free_space: FreeSpace = scenario_free_space(
+            self.sim.spec_data.scene, round(self.robot_radius + SPAWN_MARGIN, 3)
+        )
+        self._free_cells = self.free_space.cell_centres()
+        self._scan_setup(tuple(float(e) for e in scan_rings_deg))
+        # contact classification tables, by geom id
+        self._is_robot = m.geom_group == C.GROUP_ROBOT_COLLISION
+        self._is_static = m.geom_group == C.GROUP_STATIC
+        self._peds = bool(len(self.sim._ped_mocap))
+        if self._peds:
+            self._ped_radius = float(
+                max(
+                    m.geom_size[g, 0]
+                    for g in range(m.ngeom)
+                    if m.geom_group[g] == C.GROUP_DYNAMIC
+                    and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
+                )
+            )
+
+        self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
+        low = np.concatenate([np.zeros(360), [0.0, -1.0, -1.0, -np.inf, -np.inf]])
+        high = np.concatenate([np.ones(360), [np.inf, 1.0, 1.0, np.inf, np.inf]])
+        self.observation_space = spaces.Box(low.astype(np.float32), high.astype(np.float32))
+        self.goal = np.zeros(2)
+        self._steps = 0
+        self._mat = np.zeros(9)
+
+    # --- set-up ---------------------------------------------------------------------------------
+    def _robot_footprint(self) -> None:
+        """Collision boxes (base_link frame) and the robot's bounding circle on the floor."""
+        m, base = self.sim.model, self.sim._base
+        boxes, corners = [], []
+        for g in np.flatnonzero(m.geom_group == C.GROUP_ROBOT_COLLISION):
+            b = m.geom_bodyid[g]
+            if b != base and m.body_parentid[b] != base:
+                raise ValueError(f"robot collision geom {g} is not on base_link or its children")
+            centre = m.geom_pos[g, :2] + (m.body_pos[b, :2] if b != base else 0.0)
+            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
+                half = m.geom_size[g, :2]
+                boxes.append((centre, half))
+            else:
+                half = np.full(2, m.geom_size[g, 0])  # spheres: their bounding square
+            corners.append(centre + half * [[-1, -1], [-1, 1], [1, -1], [1, 1]])
+        pts = np.concatenate(corners)
+        self.robot_centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))  # in base_link, m
+        self.robot_radius = float(np.linalg.norm(pts - self.robot_centre, axis=1).max())
+        self._boxes = boxes
+
+    def _scan_setup(self, rings: tuple[float, ...]) -> None:
+        if not rings or any(not -15.0 <= e <= 15.0 for e in rings):
+            raise ValueError(f"scan_rings_deg = {rings!r}; expected VLP-16 elevations in ±15°")
+        el = np.radians(np.asarray(rings))[:, None]
+        az = np.radians(np.arange(360.0))[None, :]
+        dirs = np.stack(
+            [np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el) * np.ones_like(az)], -1
+        )
+        self._dirs_lidar = dirs.reshape(-1, 3)  # (R*360, 3) in the lidar frame
+        self._n_rings = len(rings)
+        self._rays = np.empty((len(self._dirs_lidar), 6), dtype=np.float32)
+        cfg = self.sim.lidar.config
+        noise = cfg.range_noise_std if self._scan_noise is None else self._scan_noise
+        self._range_limits = (cfg.min_range, cfg.max_range, noise)
+
+    # --- Gymnasium API ----------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        rng = self.np_random
+        start, yaw, goal = self._draw_task(rng)
+        if options and options.get("start_pose") is not None:
+            x, y, yaw = (float(v) for v in options["start_pose"])
+            start = np.array([x, y])
+        if options and options.get("goal") is not None:
+            goal = np.asarray(options["goal"], dtype=float).reshape(2)
+        sim_seed = int(rng.integers(2**31))
+        sim_obs, info = self.sim.reset(seed=sim_seed, options={"start_pose": (*start, yaw)})
+        self.goal = goal
+        self._steps = 0
+        self._path = 0.0
+        d = self.sim.data
+        self._wheels = self.sim.encoders.read(d.qpos[self.sim._wheel_qpos])
+        self._T0 = info["ground_truth"]["pose"].copy()
+        if self.frontend is not None:
+            self.frontend.reset(self._frontend_spec)
+            self._odom_base = np.asarray(self.frontend.update(sim_obs, info["time"]), float)
+        self._dist = self._true_distance(self._T0)
+        obs, est = self._observe(self._T0, np.zeros(2))
+        return obs, self._info(self._T0, est, False, None)
+
+    def _draw_task(self, rng: np.random.Generator):
+        """A free start pose and a free goal ``goal_distance`` away, by rejection sampling.
+
+        The start's robot centre (not base_link, which sits on the front axle) lies on a free
+        cell, so the whole robot clears every obstacle; the goal is a free point drawn at a
+        uniform distance and direction from the start's base_link.
+        """
+        cells, fs = self._free_cells, self.free_space
+        res = fs.resolution
+        lo, hi = self.goal_distance
+        for _ in range(1000):
+            centre = cells[rng.integers(len(cells))] + rng.uniform(-0.5, 0.5, 2) * res
+            yaw = float(rng.uniform(-math.pi, math.pi))
+            c, s = math.cos(yaw), math.sin(yaw)
+            start = centre - np.array([[c, -s], [s, c]]) @ self.robot_centre
+            r, a = rng.uniform(lo, hi), rng.uniform(-math.pi, math.pi)
+            goal = start + r * np.array([math.cos(a), math.sin(a)])
+            if fs.is_free(goal):
+                return start, yaw, goal
+        raise RuntimeError(
+            f"no free goal {lo}-{hi} m from 1000 random starts in {self.sim.spec_data.name}; "
+            "check goal_distance"
+        )
+
+    def step(self, action):
+        if not hasattr(self, "_path"):
+            raise RuntimeError("NavigateEnv.step() called before reset(); call env.reset() first")
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (2,) or not np.isfinite(a).all():
+            raise ValueError(f"action {a.tolist()}; expected 2 finite numbers in [-1, 1]")
+        cmd = np.clip(a, -1.0, 1.0) * self.speed_scale
+        sim = self.sim
+        d = sim.data
+        q = sim._free_qpos
+        xy0 = d.qpos[q : q + 2].copy()
+        if self._full_sensing:
+            sim_obs = sim.step(cmd.astype(np.float32))[0]
+        else:
+            m = sim.model
+            half = 0.5 * C.WHEEL_BASE * cmd[1]
+            d.ctrl[sim._motors] = [
+                (cmd[0] - half) / C.WHEEL_RADIUS,
+                (cmd[0] + half) / C.WHEEL_RADIUS,
+            ]
+            if self._peds:  # people move every substep, as in SlamEnv
+                for _ in range(C.SUBSTEPS):
+                    sim._place_pedestrians(d.time)
+                    mujoco.mj_step(m, d)
+            else:
+                mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
+            check_physics(d, sim._warn0)
+            sim_obs = {"wheels": sim.encoders.read(d.qpos[sim._wheel_qpos])}
+        self._steps += 1
+        T = self._pose()
+        self._path += float(np.linalg.norm(T[:2, 3] - xy0))
+        wheels = sim_obs["wheels"]
+        dw = (wheels - self._wheels) * C.WHEEL_RADIUS / C.LIDAR_PERIOD  # wheel rim speeds, m/s
+        self._wheels = wheels
+        vel = np.array([0.5 * (dw[0] + dw[1]), (dw[1] - dw[0]) / C.WHEEL_BASE])
+        if self.frontend is not None:
+            self._odom_base = np.asarray(self.frontend.update(sim_obs, float(d.time)), float)
+        obs, est = self._observe(T, vel)
+
+        dist = self._true_distance(T)
+        w_prog, w_time, r_goal, r_coll = self.weights
+        reward = w_prog * (self._dist - dist) - w_time
+        self._dist = dist
+        hit = self._collision(T)
+        roll, pitch, _ = rpy_from_mat(T[:3, :3])
+        tipped = max(abs(roll), abs(pitch)) > math.radians(60.0)
+        success = dist <= self.goal_tolerance and hit is None
+        if success:
+            reward += r_goal
+        if hit is not None:
+            reward -= r_coll
+        terminated = success or hit is not None or tipped
+        truncated = self._steps >= self.max_steps and not terminated
+        info = self._info(T, est, success, hit)
+        info["tipped_over"] = tipped
+        return obs, float(reward), bool(terminated), bool(truncated), info
+
+    # --- pieces -----------------------------------------------------------------------------
+    def _pose(self) -> np.ndarray:
+        """world<-base_link now (4x4), from the free joint (MuJoCo's quaternion to matrix)."""
+        qpos = self.sim.data.qpos[self.sim._free_qpos : self.sim._free_qpos + 7]
+        mujoco.mju_quat2Mat(self._mat, qpos[3:7])
+        T = np.eye(4)
+        T[:3, :3] = self._mat.reshape(3, 3)
+        T[:3, 3] = qpos[:3]
+        return T
+
+    def _true_distance(self, T: np.ndarray) -> float:
+        return float(np.linalg.norm(T[:2, 3] - self.goal))
+
+    def _estimate(self, T: np.ndarray) -> np.ndarray:
+        """world<-base_link as the robot believes it: truth, or start pose @ front-end estimate."""
+        if self.frontend is None:
+            return T
+        return self._T0 @ self._odom_base
+
+    def _observe(self, T: np.ndarray, vel: np.ndarray):
+        est = self._estimate(T)
+        rel = est[:2, :2].T @ (self.goal - est[:2, 3])
+        dist = float(np.hypot(*rel))
+        bearing = math.atan2(rel[1], rel[0])
+        obs = np.empty(365, dtype=np.float32)
+        obs[:360] = self._scan(T)
+        obs[360] = dist / self.scan_range
+        obs[361] = math.cos(bearing)
+        obs[362] = math.sin(bearing)
+        obs[363:365] = vel / self.speed_scale
+        return obs, est
+
+    def _scan(self, T: np.ndarray) -> np.ndarray:
+        """(360,) nearest horizontal return per degree over the scan rings, / scan_range."""
+        sim = self.sim
+        T_lidar = T @ sim.extrinsics["lidar"]
+        origin = T_lidar[:3, 3]
+        dirs = self._dirs_lidar @ T_lidar[:3, :3].T
+        self._rays[:, :3] = origin
+        self._rays[:, 3:] = dirs
+        t = sim.lidar.static.cast_rays(self._rays)
+        if self._peds:
+            people = sim.lidar.dynamic.cast(sim.data, origin, dirs, 2.0 * self.scan_range)
+            t = np.minimum(t, people.astype(np.float32))
+        r_min, r_max, noise = self._range_limits
+        if noise > 0:
+            t = t + self.np_random.normal(0.0, noise, t.shape).astype(np.float32)
+        ray = self._rays
+        z = ray[:, 2] + t * ray[:, 5]
+        keep = (t >= r_min) & (t <= r_max) & (z >= 0.05) & (z <= 1.3)
+        horizontal = np.where(keep, t * np.hypot(ray[:, 3], ray[:, 4]), np.inf)
+        nearest = horizontal.reshape(self._n_rings, 360).min(axis=0)
+        return np.minimum(nearest, self.scan_range) / self.scan_range
+
+    def _collision(self, T: np.ndarray) -> str | None:
+        """Name of what the robot is pushing against (see Episode end), or None."""
+        d, m = self.sim.data, self.sim.model
+        n = d.ncon
+        if n:
+            geom = d.contact.geom[:n]
+            normal_z = d.contact.frame[:n, 2]
+            robot = self._is_robot[geom]
+            static = self._is_static[geom]
+            pushing = ((robot[:, 0] & static[:, 1]) | (robot[:, 1] & static[:, 0])) & (
+                np.abs(normal_z) < SUPPORT_NORMAL_Z
+            )
+            if pushing.any():
+                k = int(np.flatnonzero(pushing)[0])
+                other = geom[k, 1] if robot[k, 0] else geom[k, 0]
+                return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, int(other)) or f"geom{other}"
+        if self._peds:
+            xy, _ = self.sim.pedestrians.poses(float(d.time))
+            local = (xy - T[:2, 3]) @ T[:2, :2]  # people in base_link
+            for centre, half in self._boxes:
+                gap = np.maximum(np.abs(local - centre) - half, 0.0)
+                close = np.flatnonzero(np.hypot(gap[:, 0], gap[:, 1]) < self._ped_radius)
+                if len(close):
+                    return f"{C.PEDESTRIAN_PREFIX}{int(close[0])}"
+        return None
+
+    def _info(self, T, est, success, hit) -> dict:
+        d = self.sim.data
+        dq = self.sim._free_qvel
+        return {
+            "time": float(d.time),
+            "ground_truth": {
+                "pose": T,
+                "linear_velocity": d.qvel[dq : dq + 3].copy(),
+                "angular_velocity": T[:3, :3] @ d.qvel[dq + 3 : dq + 6],
+            },
+            "goal": self.goal.copy(),
+            "goal_distance_m": self._true_distance(T),
+            "is_success": bool(success),
+            "collision": hit is not None,
+            "collision_with": hit,
+            "path_length_m": self._path,
+            "pose_estimate": est,
+        }
+
+    def render(self):
+        return self.sim.render()
+
+    def close(self) -> None:
+        self.sim.close()
+
+
+def _pair(value, name: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r}; expected (min m, max m)") from None
+    if not (0 < lo <= hi and math.isfinite(hi)):
+        raise ValueError(f"{name} = {value!r}; expected 0 < min <= max (m)")
+    return lo, hi
+
+
+def _positive(value, name: str) -> None:
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value!r}; expected a positive number")

@@ -1,0 +1,57 @@
+"""Run the bench grid as Ray tasks: one task per (scenario, seed) simulation.
+
+Each task is the same :func:`slamgym.evaluation.bench.run_scenario` call the local runner makes
+in its worker processes, so a Ray sweep returns exactly the local runner's trajectories and
+metrics (timings aside); results come back in the grid's order and the driver writes the
+outputs as the local runner does.
+
+``address``: ``None`` starts a private local Ray (or joins the cluster named by the
+``RAY_ADDRESS`` environment variable, as ``ray.init`` does); ``"auto"`` joins the cluster this
+machine belongs to (``ray start --head`` / ``ray start --address=...``); ``"ray://host:10001"``
+connects through Ray Client. Every node needs slamgym installed in the same version (e.g.
+``pip install "slamgym[ray]"``). Ray is the optional extra ``ray``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+
+class RayRunnerError(RuntimeError):
+    """Ray is missing or a task failed."""
+
+
+def run_on_ray(
+    fn: Callable,
+    jobs: Sequence[tuple],
+    address: str | None = None,
+    num_cpus: int | None = None,
+    cpus_per_task: float = 1.0,
+) -> list:
+    """``[fn(*job) for job in jobs]`` as Ray tasks (``cpus_per_task`` CPUs each), in order.
+
+    ``num_cpus`` caps a local Ray's CPUs (default: all); it is ignored when joining a cluster.
+    A Ray started here is shut down afterwards; one already initialised is left running.
+    """
+    try:
+        import ray
+    except ImportError:
+        raise RayRunnerError(
+            "Ray is not installed; install the extra: pip install 'slamgym[ray]'"
+        ) from None
+    started = not ray.is_initialized()
+    if started:
+        kwargs = {"include_dashboard": False, "log_to_driver": True}
+        if address is None and num_cpus is not None:
+            kwargs["num_cpus"] = num_cpus
+        ray.init(address=address, **kwargs)
+    try:
+        task = ray.remote(num_cpus=cpus_per_task, max_retries=0)(fn)
+        refs = [task.remote(*job) for job in jobs]
+        try:
+            return ray.get(refs)
+        except ray.exceptions.RayTaskError as exc:
+            raise RayRunnerError(f"a bench task failed on Ray: {exc}") from exc
+    finally:
+        if started:
+            ray.shutdown()

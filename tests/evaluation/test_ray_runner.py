@@ -1,0 +1,60 @@
+"""The bench grid on Ray returns exactly what the local runner returns (timings aside)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from slamgym.evaluation.bench import BenchConfig, run_bench
+from slamgym.evaluation.ray_runner import run_on_ray
+from slamgym.evaluation.trajectory import read_tum
+
+ray = pytest.importorskip("ray")  # the 'ray' extra; the dev extra installs it
+
+GRID = {"scenarios": ("Static", "SymmetricCorridor"), "frontends": ("wheel",), "laps": 0.01}
+SEEDS = (0, 1)
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    yield
+    ray.shutdown()
+
+
+def _records(out):
+    records = json.loads((out / "results.json").read_text())
+    for r in records:
+        r.pop("seconds_per_scan")  # wall-clock timing, the only field allowed to differ
+    return records
+
+
+def test_ray_grid_equals_local_runner(tmp_path, local_ray):
+    local = tmp_path / "local"
+    on_ray = tmp_path / "ray"
+    run_bench(BenchConfig(**GRID, seeds=SEEDS, workers=1, out=str(local)))
+    run_bench(BenchConfig(**GRID, seeds=SEEDS, ray="local", out=str(on_ray)))
+    a, b = _records(local), _records(on_ray)
+    assert len(a) == 2 * 2 * 2  # scenarios x seeds x deltas
+    assert {(r["scenario"], r["seed"]) for r in a} == {
+        (s, seed) for s in GRID["scenarios"] for seed in SEEDS
+    }
+    assert a == b
+    for scenario in GRID["scenarios"]:
+        for seed in SEEDS:
+            for name in ("ground_truth", "wheel"):
+                ta = read_tum(local / scenario / f"seed_{seed}" / f"{name}.tum")
+                tb = read_tum(on_ray / scenario / f"seed_{seed}" / f"{name}.tum")
+                np.testing.assert_array_equal(ta.stamps, tb.stamps)
+                np.testing.assert_array_equal(ta.poses, tb.poses)
+
+
+def test_task_errors_are_reported(local_ray):
+    def fails(x):
+        raise ValueError(f"bad job {x}")
+
+    from slamgym.evaluation.ray_runner import RayRunnerError
+
+    with pytest.raises(RayRunnerError, match="bad job 3"):
+        run_on_ray(fails, [(3,)])
+    assert run_on_ray(pow, [(2, 3), (3, 2)]) == [8, 9]
