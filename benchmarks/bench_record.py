@@ -7,9 +7,10 @@ folder, closing it and moving it into place (``finish``) inside the timed region
 recorded runs alternate, so a slow phase of a shared machine hits both. The env's construction
 (the Embree scene) is outside the timing; the physics, the sensors and the driver are inside both.
 
-Reports the median wall time of each and the overhead ``recorded / plain - 1``; the target is
-<= 25 %. Pin it to one core for the figure: ``taskset -c 1 .venv/bin/python
-benchmarks/bench_record.py``.
+Reports the median wall and CPU (``time.process_time``: user + system time of this process,
+which other processes on a shared machine do not inflate) time of each, and the overhead
+``recorded / plain - 1``; the target is <= 25 %. Pin it to one core for the figure:
+``taskset -c 1 .venv/bin/python benchmarks/bench_record.py``.
 """
 
 from __future__ import annotations
@@ -30,10 +31,10 @@ from slamgym.envs.scenarios import get_scenario
 from slamgym.rosbag.record import BagRecorder
 
 
-def _run(env, steps: int, out: Path | None) -> float:
-    """Wall seconds of one ``steps``-step episode (recorded to ``out`` unless None)."""
+def _run(env, steps: int, out: Path | None) -> tuple[float, float]:
+    """(wall, CPU) seconds of one ``steps``-step episode (recorded to ``out`` unless None)."""
     recorder = BagRecorder(env, out, {"benchmark": True}) if out is not None else None
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     if recorder is not None:
         recorder.start()
     obs, info = env.reset(seed=0)
@@ -48,7 +49,7 @@ def _run(env, steps: int, out: Path | None) -> float:
             break
     if recorder is not None:
         recorder.finish()
-    return time.perf_counter() - start
+    return time.perf_counter() - start, time.process_time() - cpu
 
 
 def bench_record(scenario: str, seconds: float, repeats: int) -> dict:
@@ -65,19 +66,20 @@ def bench_record(scenario: str, seconds: float, repeats: int) -> dict:
             sizes.append(sum(f.stat().st_size for f in out.iterdir()))
             shutil.rmtree(out)
     env.close()
-    p, r = float(np.median(plain)), float(np.median(recorded))
-    return {
-        "scenario": spec.name,
-        "sim_seconds": steps * 0.1,
-        "repeats": repeats,
-        "plain_s": plain,
-        "recorded_s": recorded,
-        "plain_median_s": p,
-        "recorded_median_s": r,
-        "overhead_pct": 100.0 * (r / p - 1.0),
-        "record_ms_per_scan": 1e3 * (r - p) / steps,
-        "bag_mb": float(np.median(sizes)) / 1e6,
-    }
+    out = {"scenario": spec.name, "sim_seconds": steps * 0.1, "repeats": repeats}
+    for k, clock in enumerate(("wall", "cpu")):
+        p = float(np.median([x[k] for x in plain]))
+        r = float(np.median([x[k] for x in recorded]))
+        out[clock] = {
+            "plain_s": [x[k] for x in plain],
+            "recorded_s": [x[k] for x in recorded],
+            "plain_median_s": p,
+            "recorded_median_s": r,
+            "overhead_pct": 100.0 * (r / p - 1.0),
+            "record_ms_per_scan": 1e3 * (r - p) / steps,
+        }
+    out["bag_mb"] = float(np.median(sizes)) / 1e6
+    return out
 
 
 def main() -> None:
@@ -89,14 +91,19 @@ def main() -> None:
     args = parser.parse_args()
     res = bench_record(args.scenario, args.seconds, args.repeats)
     print(
-        f"{res['scenario']}: {res['sim_seconds']:.0f} s simulated, {res['repeats']} repeats\n"
-        f"  plain     median {res['plain_median_s']:.2f} s  "
-        f"{[round(x, 2) for x in res['plain_s']]}\n"
-        f"  recorded  median {res['recorded_median_s']:.2f} s  "
-        f"{[round(x, 2) for x in res['recorded_s']]}\n"
-        f"  overhead  {res['overhead_pct']:+.1f} %  ({res['record_ms_per_scan']:.2f} ms per scan, "
-        f"bag {res['bag_mb']:.0f} MB)  target <= 25 %"
+        f"{res['scenario']}: {res['sim_seconds']:.0f} s simulated, {res['repeats']} repeats, "
+        f"bag {res['bag_mb']:.0f} MB"
     )
+    for clock in ("wall", "cpu"):
+        c = res[clock]
+        print(
+            f"  {clock:<4} plain median {c['plain_median_s']:.2f} s "
+            f"{[round(x, 2) for x in c['plain_s']]}\n"
+            f"       recorded median {c['recorded_median_s']:.2f} s "
+            f"{[round(x, 2) for x in c['recorded_s']]}\n"
+            f"       overhead {c['overhead_pct']:+.1f} % ({c['record_ms_per_scan']:.2f} ms per "
+            "scan), target <= 25 %"
+        )
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=2))
 
