@@ -85,3 +85,27 @@ def test_evaluate_agents_scores_a_saved_model(tmp_path):
     assert all(0 <= s.success_rate + s.collision_rate + s.timeout_rate <= 1 + 1e-9 for s in scores)
     with pytest.raises(PolicyEvalError, match="agent"):
         evaluate_agents(["teleport"], "slamgym/Navigate-v0", 1)
+
+
+def test_cli_evaluate_policy_writes_scores(tmp_path, capsys):
+    from slamgym.cli import main
+
+    out = tmp_path / "scores.json"
+    code = main(
+        ["evaluate-policy", "--episodes", "2", "--baselines", "scripted", "--json", str(out)]
+    )
+    assert code == 0
+    scores = json.loads(out.read_text())
+    assert [s["agent"] for s in scores] == ["scripted"] and scores[0]["episodes"] == 2
+    assert "success" in capsys.readouterr().out
+
+
+def test_cli_train_refuses_to_overwrite_and_bad_seeds(tmp_path, capsys):
+    from slamgym.cli import main
+
+    (tmp_path / "model.zip").write_bytes(b"")
+    assert main(["train", "--out", str(tmp_path)]) == 1
+    assert "exists" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["bench", "--seeds", "0,x"])
+    assert "comma-separated integer seeds" in capsys.readouterr().err
