@@ -23,9 +23,23 @@ def _kiss_icp(**kw) -> Frontend:
     return KissIcpFrontend(**kw)
 
 
+def _lidar(**kw) -> Frontend:
+    from slamgym.evaluation.frontends.lidar import LidarOdometry
+
+    return LidarOdometry(**kw)
+
+
+def _lidar_inertial(**kw) -> Frontend:
+    from slamgym.evaluation.frontends.lidar_inertial import LidarInertialOdometry
+
+    return LidarInertialOdometry(**kw)
+
+
 FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "wheel": _wheel,
     "kiss-icp": _kiss_icp,
+    "lidar": _lidar,
+    "lidar-inertial": _lidar_inertial,
 }
 
 

@@ -1,0 +1,223 @@
+"""LiDAR odometry, LeGO-LOAM-style (seed section 3.3): the ``lidar`` front-end.
+
+Per scan (``update``), with the stage modules of ``slamgym.evaluation.frontends.loam``:
+
+1. ``projection``: the points into a 16 x 1800 range image in the scan frame (base_link's axes
+   at the LiDAR origin);
+2. ``ground`` and ``segmentation``: floor points of the lower rings; connected clusters of the
+   rest, small ones dropped;
+3. ``features``: sharp / less-sharp edges and flat / less-flat floor points per ring region;
+4. ``association`` + ``optimization``: the motion T = S(k-1) <- S(k) between the ends of two
+   consecutive revolutions; floor points against the previous floor (plane residuals: roll,
+   pitch, z), then sharp points against the previous edges (line residuals: x, y, yaw), in
+   ``rounds`` alternations, each re-associating and re-deskewing with the current estimate
+   (LOAM's ``TransformToStart`` inside the iterations);
+5. ``deskew``: each point to the end of its revolution with T at constant rate (``deskew``);
+6. ``integration``: the chained pose, reported for base_link. The first scan only becomes the
+   reference (the robot starts at rest); the estimate refers to the end of each revolution,
+   which is the observation's ``time``.
+
+The initial guess of T is the previous T (constant velocity).
+
+Defaults are LeGO-LOAM's for the VLP-16 (7 ground ring pairs, 10 deg, 60 deg segmentation,
+clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 curvature thresholds), except where
+measured here; see the class docstring.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.loam import optimization as opt
+from slamgym.evaluation.frontends.loam.association import RingCloud, match_edges, match_planes
+from slamgym.evaluation.frontends.loam.deskew import constant_motion
+from slamgym.evaluation.frontends.loam.features import Features, extract_features
+from slamgym.evaluation.frontends.loam.ground import extract_ground
+from slamgym.evaluation.frontends.loam.integration import PoseIntegrator
+from slamgym.evaluation.frontends.loam.projection import RangeImage, project
+from slamgym.evaluation.frontends.loam.segmentation import segment
+
+# (xyz (N, 3), fraction (N,), T) -> xyz in the end-of-revolution frame
+Deskew = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+
+
+def _transform(T: np.ndarray, p: np.ndarray) -> np.ndarray:
+    return p @ T[:3, :3].T + T[:3, 3]
+
+
+class LidarOdometry(Frontend):
+    """LeGO-LOAM's odometry (no mapping) on the VLP-16's scans.
+
+    Args (units): ``ground_ring_pairs``, ``ground_max_angle_deg``: ground extraction;
+    ``segment_theta_deg``, ``min_cluster_points``: segmentation; ``regions``, ``n_sharp``,
+    ``n_less_sharp``, ``n_flat``, ``edge_threshold``, ``flat_threshold`` (m^2): features;
+    ``max_match_m``: largest distance to a previous feature; ``rounds``: plane-then-edge
+    alternations; ``lm_iterations`` per step; ``huber_m``: residual scale of the robust
+    weights; ``deskew``: constant-motion deskew on (off: every point as measured).
+    """
+
+    name = "lidar"
+
+    def __init__(
+        self,
+        ground_ring_pairs: int = 7,
+        ground_max_angle_deg: float = 10.0,
+        segment_theta_deg: float = 60.0,
+        min_cluster_points: int = 30,
+        regions: int = 6,
+        n_sharp: int = 2,
+        n_less_sharp: int = 20,
+        n_flat: int = 4,
+        edge_threshold: float = 0.1,
+        flat_threshold: float = 0.1,
+        max_match_m: float = 1.0,
+        rounds: int = 2,
+        lm_iterations: int = 5,
+        huber_m: float = 0.05,
+        deskew: bool = True,
+    ) -> None:
+        self.params = {
+            "ground_ring_pairs": int(ground_ring_pairs),
+            "ground_max_angle_deg": float(ground_max_angle_deg),
+            "segment_theta_deg": float(segment_theta_deg),
+            "min_cluster_points": int(min_cluster_points),
+            "regions": int(regions),
+            "n_sharp": int(n_sharp),
+            "n_less_sharp": int(n_less_sharp),
+            "n_flat": int(n_flat),
+            "edge_threshold": float(edge_threshold),
+            "flat_threshold": float(flat_threshold),
+            "max_match_m": float(max_match_m),
+            "rounds": int(rounds),
+            "lm_iterations": int(lm_iterations),
+            "huber_m": float(huber_m),
+            "deskew": bool(deskew),
+        }
+        if self.params["rounds"] < 1 or self.params["lm_iterations"] < 1:
+            raise ValueError(
+                f"rounds and lm_iterations must be >= 1, got {rounds!r}, {lm_iterations!r}"
+            )
+        if not (self.params["max_match_m"] > 0 and self.params["huber_m"] > 0):
+            raise ValueError(f"max_match_m and huber_m must be > 0 m, got {max_match_m}, {huber_m}")
+        self.spec: FrontendSpec | None = None
+        self._integrator: PoseIntegrator | None = None
+
+    # ------------------------------------------------------------------ protocol
+    def reset(self, spec: FrontendSpec) -> None:
+        self.spec = spec
+        T_bl = np.asarray(spec.extrinsics["lidar"], dtype=float)  # base_link <- lidar
+        self._R_mount = T_bl[:3, :3]
+        self._integrator = PoseIntegrator(T_bl[:3, 3])
+        self._prev: tuple[RingCloud, RingCloud] | None = None
+        self._motion = np.eye(4)  # last S(k-1) <- S(k)
+        self.last_features: Features | None = None
+
+    def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
+        if self._integrator is None:
+            raise RuntimeError(f"{type(self).__name__}.update() before reset(spec)")
+        spec = self.spec
+        points, times, rings = spec.lidar_points(obs["lidar"])
+        if len(points) == 0:  # the reset observation has no revolution yet
+            return self._integrator.base_pose
+        image = project(
+            points,
+            times,
+            rings,
+            spec.lidar_rings,
+            spec.lidar_columns,
+            spec.lidar_period,
+            self._R_mount,
+        )
+        feats = self.features(image)
+        guess, deskew = self._motion_model(obs)
+        if self._prev is None:
+            T = None
+            final = guess
+        else:
+            T = self.register(image, feats, self._prev, guess, deskew)
+            final = T
+        self._prev = self._map(image, feats, final, deskew)
+        if T is None:
+            return self._integrator.base_pose
+        self._motion = T
+        return self._integrator.add(T)
+
+    def config(self) -> dict[str, Any]:
+        out = {"name": self.name, **self.params}
+        out["frame"] = "scan frame = base_link axes at the LiDAR origin; T per revolution end"
+        if self.spec is not None:
+            out["extrinsic_base_link_lidar"] = np.asarray(self.spec.extrinsics["lidar"]).tolist()
+        return out
+
+    # ------------------------------------------------------------------ stages
+    def features(self, image: RangeImage) -> Features:
+        """Ground, segmentation and feature extraction of one range image."""
+        p = self.params
+        ground = extract_ground(image, p["ground_ring_pairs"], p["ground_max_angle_deg"])
+        seg = segment(image, ground, p["segment_theta_deg"], p["min_cluster_points"])
+        feats = extract_features(
+            image,
+            ground,
+            seg.keep,
+            regions=p["regions"],
+            n_sharp=p["n_sharp"],
+            n_less_sharp=p["n_less_sharp"],
+            n_flat=p["n_flat"],
+            edge_threshold=p["edge_threshold"],
+            flat_threshold=p["flat_threshold"],
+        )
+        self.last_features = feats
+        return feats
+
+    def _motion_model(self, obs: dict[str, Any]) -> tuple[np.ndarray, Deskew]:
+        """Initial guess of T and the deskew function; here constant velocity."""
+        if self.params["deskew"]:
+            return self._motion.copy(), constant_motion
+        return self._motion.copy(), lambda xyz, fraction, T: xyz
+
+    @staticmethod
+    def _points(image: RangeImage, idx: tuple[np.ndarray, np.ndarray]):
+        rows, cols = idx
+        return image.xyz[rows, cols], image.fraction[cols], rows
+
+    def _map(self, image, feats, T, deskew) -> tuple[RingCloud, RingCloud]:
+        """This scan's edge and floor maps, deskewed with its final motion, for the next scan."""
+        maps = []
+        for idx in (feats.less_sharp, feats.less_flat):
+            xyz, frac, rows = self._points(image, idx)
+            maps.append(RingCloud(deskew(xyz, frac, T), rows))
+        return maps[0], maps[1]
+
+    def register(
+        self,
+        image: RangeImage,
+        feats: Features,
+        prev: tuple[RingCloud, RingCloud],
+        guess: np.ndarray,
+        deskew: Deskew,
+    ) -> np.ndarray:
+        """The motion S(k-1) <- S(k) that puts this scan's features on the previous scan's."""
+        p = self.params
+        edges, planes = prev
+        sharp_xyz, sharp_frac, _ = self._points(image, feats.sharp)
+        flat_xyz, flat_frac, _ = self._points(image, feats.flat)
+        # deskewed once, with the guess: re-deskewing with the estimate inside the iterations
+        # (LOAM's TransformToStart) feeds an estimate's error back into its own inputs, and
+        # measured here it made roll and z oscillate with growing amplitude
+        sp = deskew(sharp_xyz, sharp_frac, guess)
+        fp = deskew(flat_xyz, flat_frac, guess)
+        up = self._integrator.pose[2, :3]  # odom's z in the previous scan frame (estimated)
+        x = opt.from_matrix(guess)
+        kw = {"iterations": p["lm_iterations"], "huber_m": p["huber_m"]}
+        for _ in range(p["rounds"]):
+            T = opt.to_matrix(x)
+            m = match_planes(planes, _transform(T, fp), p["max_match_m"])
+            x = opt.solve_planes(x, fp[m.index], m.normal, m.d, **kw)
+            T = opt.to_matrix(x)
+            e = match_edges(edges, _transform(T, sp), p["max_match_m"], up=up)
+            x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)
+        return opt.to_matrix(x)

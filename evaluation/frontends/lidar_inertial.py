@@ -1,0 +1,55 @@
+"""LiDAR-inertial odometry (seed section 3.4): the ``lidar`` pipeline with the gyro's rotation.
+
+What the IMU adds, per revolution (the seed's ``use_imu``):
+
+* the gyro (``obs["imu"][:, 0:3]``, rad/s in the IMU frame, rotated into the scan frame with
+  the extrinsics) is integrated over the revolution (eq. 3.8, as rotation matrices; sample k at
+  ``k / imu_rate_hz`` s after the scan starts, held until the next);
+* each point is rotated by R(t_end)^T R(t_p) to the end of its revolution (eq. 3.9);
+* the integrated rotation R(t_end) is the initial guess of the scan-to-scan rotation (the
+  translation guess stays the previous motion's, constant velocity).
+
+What it corrects: rotation only, the deskew error and the initial guess of fast turns. What it
+cannot: the translation during a revolution (from the constant-velocity model of the scan-to-
+scan estimate, as in ``lidar``; the accelerometer is not integrated), and it does not constrain
+the final estimate: Levenberg-Marquardt refines all six degrees of freedom from the LiDAR
+features as in ``lidar``, so a degenerate scene (few edges) is still degenerate in x, y. Gyro
+bias (the ADIS16470 model: ~8 deg/h) enters the guess and the deskew uncorrected.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from slamgym.evaluation.frontends.lidar import Deskew, LidarOdometry
+from slamgym.evaluation.frontends.loam.deskew import ImuRotation
+
+
+class LidarInertialOdometry(LidarOdometry):
+    """``lidar`` with IMU-rotation deskew and initial guess; same arguments as LidarOdometry."""
+
+    name = "lidar-inertial"
+
+    def _motion_model(self, obs: dict[str, Any]) -> tuple[np.ndarray, Deskew]:
+        if "imu" not in obs:
+            raise KeyError("lidar-inertial needs obs['imu'] ((K, 10) gyro, accel, quaternion)")
+        imu = np.asarray(obs["imu"], dtype=np.float64)
+        if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
+            raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
+        spec = self.spec
+        R_bi = np.asarray(spec.extrinsics["imu"], dtype=float)[:3, :3]  # base_link <- imu
+        rot = ImuRotation(imu[:, :3] @ R_bi.T, 1.0 / spec.imu_rate_hz, spec.lidar_period)
+        guess = self._motion.copy()
+        guess[:3, :3] = rot.end
+
+        def deskew(xyz: np.ndarray, fraction: np.ndarray, T: np.ndarray) -> np.ndarray:
+            return rot.to_end(xyz, fraction, T[:3, 3])
+
+        return guess, deskew
+
+    def config(self) -> dict[str, Any]:
+        out = super().config()
+        out["imu"] = "gyro-integrated rotation: per-point deskew (eq. 3.9) and initial guess"
+        return out

@@ -1,0 +1,176 @@
+"""Feature association, LeGO-LOAM's stage 3: the current scan's features against the previous
+scan's, both deskewed to the end of their revolutions.
+
+* Edge to line: for a sharp point, the nearest previous edge point j (``less_sharp``), then the
+  nearest previous edge points on the *other* rings within 2 of j's; the line through them is
+  the edge (a wall corner or a pillar's side, crossing the rings).
+* Plane: for a flat floor point, the nearest previous floor point j (``less_flat``), then
+  floor points of j's ring and of a ring next to it; the plane through them. LeGO-LOAM takes
+  one point each (j, l on j's ring, m on the next); here a few each, fitted by principal axes,
+  because with 2 cm range noise three points a centimetre apart give a random normal. Taking
+  rings apart matters: the VLP-16's floor points lie on rings, and the nearest few of any point
+  are all on one ring, i.e. on a line, which fixes no plane.
+
+Nearest neighbours on a given ring come from one k-d tree over (x, y, z, ring * RING_GAP):
+with RING_GAP far above any search radius, a query carrying ring r can only find ring r.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+RING_GAP = 1.0e4  # m; separates rings in the 4-D tree
+
+
+class AssociationError(ValueError):
+    """Bad association inputs."""
+
+
+class RingCloud:
+    """Points (N, 3) with their rings (N,), searchable overall and per ring."""
+
+    def __init__(self, points: np.ndarray, rings: np.ndarray) -> None:
+        points = np.asarray(points, dtype=np.float64)
+        rings = np.asarray(rings, dtype=np.float64)
+        if points.ndim != 2 or points.shape[1] != 3 or rings.shape != (len(points),):
+            raise AssociationError(
+                f"points must be (N, 3) and rings (N,), got {points.shape}, {rings.shape}"
+            )
+        self.points, self.rings = points, rings
+        self.tree = cKDTree(points) if len(points) else None
+        self.ring_tree = cKDTree(np.c_[points, rings * RING_GAP]) if len(points) else None
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def nearest(self, q: np.ndarray, max_dist: float) -> tuple[np.ndarray, np.ndarray]:
+        d, i = self.tree.query(q, k=1, distance_upper_bound=max_dist)
+        return d, i
+
+    def nearest_on_ring(self, q: np.ndarray, ring: np.ndarray, max_dist: float, k: int = 1):
+        """Distances and indices (N,) of the k-th nearest point on ``ring`` (inf / N: none)."""
+        q4 = np.c_[q, ring * RING_GAP]
+        d, i = self.ring_tree.query(q4, k=[k], distance_upper_bound=max_dist)
+        return d[:, 0], i[:, 0]
+
+
+@dataclass
+class EdgeMatches:
+    """``index`` (N,) into the queried points; lines through ``point`` (N, 3) along the unit
+    ``direction`` (N, 3)."""
+
+    index: np.ndarray
+    point: np.ndarray
+    direction: np.ndarray
+
+
+@dataclass
+class PlaneMatches:
+    """``index`` (N,) into the queried points; planes n . x + d = 0: ``normal`` (N, 3), ``d``."""
+
+    index: np.ndarray
+    normal: np.ndarray
+    d: np.ndarray
+
+
+def _fit(points: np.ndarray, weight: np.ndarray):
+    """Weighted centroid (N, 3) and covariance eigen-decomposition of point groups (N, K, 3)."""
+    wsum = weight.sum(axis=1)
+    c = np.einsum("nk,nki->ni", weight, points) / wsum[:, None]
+    d = (points - c[:, None]) * weight[:, :, None]
+    cov = np.einsum("nki,nkj->nij", d, points - c[:, None]) / wsum[:, None, None]
+    evals, evecs = np.linalg.eigh(cov)  # ascending
+    return c, evals, evecs
+
+
+def _gather(cloud: RingCloud, d: np.ndarray, i: np.ndarray):
+    ok = np.isfinite(d)
+    return np.where(ok[..., None], cloud.points[np.where(ok, i, 0)], 0.0), ok.astype(float)
+
+
+def match_edges(
+    edges: RingCloud,
+    q: np.ndarray,
+    max_dist: float = 1.0,
+    min_points: int = 3,
+    min_vertical: float = 0.95,
+    up: np.ndarray | None = None,
+) -> EdgeMatches:
+    """Edge-to-line matches for the query points ``q`` (N, 3), in the previous scan's frame.
+
+    The line is fitted (principal axis) to j and the nearest edge point of each ring within
+    2 of j's; ``min_points`` in all. A fit whose points do not lie along a line (second spread
+    > 1/9 of the first, i.e. 3:1 in standard deviation) is dropped, and so is a line less
+    than ``min_vertical`` (cosine) aligned with ``up`` (unit, previous scan frame; None: its z
+    axis). Only near-vertical edges (wall corners, pillar and box sides) cross the rings; a
+    horizontal one (a beam, a wall's foot) is seen by one ring, whose point slides along it
+    with the robot, and the neighbouring rings' points fitted with it make a wrong line: on a
+    Static lap such lines pulled the forward motion 1-2 % short.
+    """
+    empty = EdgeMatches(np.zeros(0, int), np.zeros((0, 3)), np.zeros((0, 3)))
+    if len(edges) < 2 or len(q) == 0:
+        return empty
+    dj, j = edges.nearest(q, max_dist)
+    ok = np.isfinite(dj)
+    idx, j, qq = np.flatnonzero(ok), j[ok], q[ok]
+    ring_j = edges.rings[j]
+    pts = [edges.points[j][:, None]]
+    wts = [np.ones((len(idx), 1))]
+    for offset in (-2, -1, 1, 2):
+        d, i = edges.nearest_on_ring(qq, ring_j + offset, max_dist)
+        p, w = _gather(edges, d, i)
+        pts.append(p[:, None])
+        wts.append(w[:, None])
+    P, W = np.concatenate(pts, axis=1), np.concatenate(wts, axis=1)
+    ok = W.sum(axis=1) >= min_points
+    if not ok.any():
+        return empty
+    c, evals, evecs = _fit(P[ok], W[ok])
+    u = evecs[:, :, 2]
+    up = np.array([0.0, 0.0, 1.0]) if up is None else np.asarray(up, dtype=np.float64)
+    line = (evals[:, 1] < evals[:, 2] / 9.0) & (np.abs(u @ up) >= min_vertical)
+    return EdgeMatches(idx[ok][line], c[line], u[line])
+
+
+def match_planes(planes: RingCloud, q: np.ndarray, max_dist: float = 1.0) -> PlaneMatches:
+    """Plane matches for the query points ``q`` (N, 3), in the previous scan's frame.
+
+    The plane is fitted (least principal axis) to the ``k`` nearest floor points of j's ring
+    and the ``k`` nearest of the closer neighbouring ring, ``k`` = 5: points on two rings,
+    so the fit has a baseline across the rings and is not left to the range noise between
+    points a centimetre apart on one ring. Fits that are not flat (least spread > 1/25 of the
+    middle one) are dropped.
+    """
+    k = 5
+    empty = PlaneMatches(np.zeros(0, int), np.zeros((0, 3)), np.zeros(0))
+    if len(planes) < 3 or len(q) == 0:
+        return empty
+    dj, j = planes.nearest(q, max_dist)
+    ok = np.isfinite(dj)
+    idx, j, qq = np.flatnonzero(ok), j[ok], q[ok]
+    ring_j = planes.rings[j]
+    q4 = np.c_[qq, ring_j * RING_GAP]
+    d_same, i_same = planes.ring_tree.query(q4, k=k, distance_upper_bound=max_dist)
+    best = None
+    for offset in (-1, 1):
+        q4[:, 3] = (ring_j + offset) * RING_GAP
+        d, i = planes.ring_tree.query(q4, k=k, distance_upper_bound=max_dist)
+        if best is None:
+            best = (d, i)
+        else:
+            closer = d[:, 0] < best[0][:, 0]
+            best = (np.where(closer[:, None], d, best[0]), np.where(closer[:, None], i, best[1]))
+    p1, w1 = _gather(planes, d_same, i_same)
+    p2, w2 = _gather(planes, *best)
+    ok = (w1.sum(axis=1) >= 2) & (w2.sum(axis=1) >= 1)
+    if not ok.any():
+        return empty
+    c, evals, evecs = _fit(
+        np.concatenate([p1, p2], axis=1)[ok], np.concatenate([w1, w2], axis=1)[ok]
+    )
+    flat = evals[:, 0] < evals[:, 1] / 25.0
+    n = evecs[flat, :, 0]
+    return PlaneMatches(idx[ok][flat], n, -np.einsum("ij,ij->i", n, c[flat]))

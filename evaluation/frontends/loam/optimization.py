@@ -1,0 +1,190 @@
+"""Two-step Levenberg-Marquardt, LeGO-LOAM's stage 4: the scan-to-scan motion in two halves.
+
+The motion T = end(k-1) <- end(k) of the scan frame is x = (tx, ty, tz, roll, pitch, yaw),
+R = Rz(yaw) Ry(pitch) Rx(roll). Floor planes constrain only roll, pitch and tz (a level plane
+says nothing about sliding along it or turning about its normal), edges constrain tx, ty and
+yaw best, so each step solves only its three:
+
+1. ``solve_planes`` (roll, pitch, tz): residuals n . (R p + t) + d;
+2. ``solve_edges`` (tx, ty, yaw): residuals (I - u u^T)(R p + t - a), the offset from the line.
+
+Keeping the floor out of step 2 matters here: the VLP-16's rings on the perfectly flat floor move
+with the robot, and point matching on them pulls x and y towards "no motion".
+
+Each step is damped Gauss-Newton (LM, Marquardt's diagonal scaling) with Huber weights on the
+residual norms. Directions the correspondences do not constrain (eigenvalues of J^T W J below
+``degenerate_eigenvalue``) are not updated, LeGO-LOAM's degeneracy guard.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+TX, TY, TZ, ROLL, PITCH, YAW = range(6)
+PLANE_VARS = (ROLL, PITCH, TZ)
+EDGE_VARS = (TX, TY, YAW)
+
+
+class OptimizationError(ValueError):
+    """Bad optimisation inputs."""
+
+
+def _rot(roll: float, pitch: float, yaw: float):
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(roll),
+        math.sin(roll),
+        math.cos(pitch),
+        math.sin(pitch),
+        math.cos(yaw),
+        math.sin(yaw),
+    )
+    Rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    Ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    Rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    dRx = np.array([[0, 0, 0], [0, -sr, -cr], [0, cr, -sr]])
+    dRy = np.array([[-sp, 0, cp], [0, 0, 0], [-cp, 0, -sp]])
+    dRz = np.array([[-sy, -cy, 0], [cy, -sy, 0], [0, 0, 0]])
+    return Rz @ Ry @ Rx, (Rz @ Ry @ dRx, Rz @ dRy @ Rx, dRz @ Ry @ Rx)
+
+
+def to_matrix(x: np.ndarray) -> np.ndarray:
+    """4x4 pose from (tx, ty, tz, roll, pitch, yaw)."""
+    T = np.eye(4)
+    T[:3, :3] = _rot(x[ROLL], x[PITCH], x[YAW])[0]
+    T[:3, 3] = x[:3]
+    return T
+
+
+def from_matrix(T: np.ndarray) -> np.ndarray:
+    """(tx, ty, tz, roll, pitch, yaw) of a 4x4 pose (Z-Y-X Euler angles)."""
+    R = T[:3, :3]
+    pitch = math.asin(max(-1.0, min(1.0, -R[2, 0])))
+    roll = math.atan2(R[2, 1], R[2, 2])
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    return np.array([T[0, 3], T[1, 3], T[2, 3], roll, pitch, yaw])
+
+
+def _plane_residuals(x, p, n, d):
+    R, dR = _rot(x[ROLL], x[PITCH], x[YAW])
+    q = p @ R.T + x[:3]
+    r = np.einsum("ij,ij->i", n, q) + d
+    J = np.zeros((len(p), 6))
+    J[:, :3] = n
+    for col, D in zip((ROLL, PITCH, YAW), dR):
+        J[:, col] = np.einsum("ij,ij->i", n, p @ D.T)
+    return r[:, None], J[:, None, :]
+
+
+def _edge_residuals(x, p, a, u):
+    R, dR = _rot(x[ROLL], x[PITCH], x[YAW])
+    q = p @ R.T + x[:3]
+    P = np.eye(3)[None] - u[:, :, None] * u[:, None, :]  # (N, 3, 3) projector off the line
+    r = np.einsum("nij,nj->ni", P, q - a)
+    J = np.zeros((len(p), 3, 6))
+    J[:, :, :3] = P
+    for col, D in zip((ROLL, PITCH, YAW), dR):
+        J[:, :, col] = np.einsum("nij,nj->ni", P, p @ D.T)
+    return r, J
+
+
+def _lm(x0, free, residuals, iterations, huber_m, degenerate_eigenvalue):
+    x = np.array(x0, dtype=np.float64)
+    free = list(free)
+    lam = 1e-3
+
+    def cost_of(r):
+        e = np.linalg.norm(r, axis=1)
+        w = np.where(e <= huber_m, 1.0, huber_m / np.maximum(e, 1e-12))
+        return float(np.sum(w * e * e)), w
+
+    r, J = residuals(x)
+    cost, w = cost_of(r)
+    for _ in range(iterations):
+        Jf = J[:, :, free].reshape(-1, len(free))
+        wr = np.repeat(w, r.shape[1])
+        H = Jf.T @ (wr[:, None] * Jf)
+        g = Jf.T @ (wr * r.reshape(-1))
+        evals, evecs = np.linalg.eigh(H)
+        keep = evals >= degenerate_eigenvalue
+        if not keep.any():
+            break
+        V, ev = evecs[:, keep], evals[keep]
+        g_kept = V.T @ g
+        while True:
+            # damped step in the constrained eigen-directions only (LeGO-LOAM's degeneracy
+            # projection); in that basis Marquardt's scaling is (1 + lambda) per eigenvalue
+            step = -V @ (g_kept / (ev * (1.0 + lam)))
+            x_new = x.copy()
+            x_new[free] += step
+            r_new, J_new = residuals(x_new)
+            cost_new, w_new = cost_of(r_new)
+            if cost_new <= cost:
+                x, r, J, w = x_new, r_new, J_new, w_new
+                converged = cost - cost_new <= 1e-10 * max(cost, 1e-12)
+                cost = cost_new
+                lam = max(lam / 10.0, 1e-7)
+                break
+            lam *= 10.0
+            if lam > 1e4:
+                return x
+        if converged or np.linalg.norm(step) < 1e-7:
+            break
+    return x
+
+
+def _check(p, *others):
+    p = np.asarray(p, dtype=np.float64)
+    if p.ndim != 2 or p.shape[1] != 3 or any(len(o) != len(p) for o in others):
+        raise OptimizationError(
+            f"points must be (N, 3) with one correspondence each, got {p.shape} and "
+            f"{[np.shape(o) for o in others]}"
+        )
+    return p
+
+
+def solve_planes(
+    x: np.ndarray,
+    p: np.ndarray,
+    normal: np.ndarray,
+    d: np.ndarray,
+    iterations: int = 5,
+    huber_m: float = 0.05,
+    degenerate_eigenvalue: float = 1e-3,
+) -> np.ndarray:
+    """Step 1: x with roll, pitch, tz refined so R p + t lies on the planes (n, d)."""
+    p = _check(p, normal, d)
+    if len(p) < 3:
+        return np.array(x, dtype=np.float64)
+    return _lm(
+        x,
+        PLANE_VARS,
+        lambda y: _plane_residuals(y, p, normal, d),
+        iterations,
+        huber_m,
+        degenerate_eigenvalue,
+    )
+
+
+def solve_edges(
+    x: np.ndarray,
+    p: np.ndarray,
+    point: np.ndarray,
+    direction: np.ndarray,
+    iterations: int = 5,
+    huber_m: float = 0.05,
+    degenerate_eigenvalue: float = 1e-3,
+) -> np.ndarray:
+    """Step 2: x with tx, ty, yaw refined so R p + t lies on the lines (point, direction)."""
+    p = _check(p, point, direction)
+    if len(p) < 3:
+        return np.array(x, dtype=np.float64)
+    return _lm(
+        x,
+        EDGE_VARS,
+        lambda y: _edge_residuals(y, p, point, direction),
+        iterations,
+        huber_m,
+        degenerate_eigenvalue,
+    )
