@@ -10,10 +10,11 @@ as ``slamgym record`` writes it) one LiDAR revolution per step, so
 (row = ``ring``, column from the per-point ``time``, range from the ``range`` field; exact for
 slamgym's bags), ``imu`` (K, 10) float32 from the revolution's ``/imu/data`` samples,
 ``wheels`` (2,) float64 from ``/joint_states``, and ``camera`` (H, W, 3) uint8, the last JPEG
-of ``/camera/compressed`` decoded (not bit-equal to the simulator's frame: JPEG is lossy), only
-if the bag has that topic. The reset observation, as SlamEnv's: no returns, IMU zeros with the
-attitude at rest (``slamgym.json``'s ``initial_imu_orientation_wxyz``, else the first sample's),
-the encoders at the start.
+of ``/camera/compressed`` decoded (not bit-equal to the simulator's frame: JPEG is lossy; black
+before the first frame, as a bag has no frame at reset), only if the bag has that topic.
+The reset observation, as SlamEnv's: no returns, IMU zeros with the attitude at rest
+(``slamgym.json``'s ``initial_imu_orientation_wxyz``, else the first sample's), the encoders at
+the start.
 
 **Info**: ``time`` (end of the revolution, s, from the bag's nanoseconds), ``ground_truth``
 (``pose`` world<-base_link from ``/ground_truth/odom``; velocities turned into the world frame),

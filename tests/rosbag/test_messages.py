@@ -53,3 +53,20 @@ def test_stamps_are_nanoseconds():
     assert M.to_ns(15.400000000001008) == 15_400_000_000  # 1e-12 s of float drift: gone
     t = M.stamp(12_345_678_901)
     assert (t.sec, t.nanosec) == (12, 345_678_901)
+
+
+def test_camera_jpeg_round_trip():
+    rng = np.random.default_rng(2)
+    y, x = np.mgrid[0:120, 0:160]
+    image = np.stack([x * 1.5, y * 2.0, (x + y) * 0.9], -1).astype(np.uint8)  # smooth, like a room
+    noisy = np.clip(image + rng.normal(0, 1.8, image.shape), 0, 255).astype(np.uint8)
+    msg = M.deserialize(
+        M.serialize(M.compressed_image(9, noisy)), "sensor_msgs/msg/CompressedImage"
+    )
+    assert msg.format == "rgb8; jpeg compressed bgr8"
+    assert bytes(msg.data[:3]) == b"\xff\xd8\xff"  # a JPEG file
+    back = M.decode_image(msg)
+    assert back.shape == noisy.shape and back.dtype == np.uint8
+    err = np.abs(back.astype(int) - noisy.astype(int))
+    assert err.mean() < 3.0  # lossy, but close at quality 90
+    assert len(msg.data) < noisy.nbytes / 2  # and smaller
