@@ -20,7 +20,7 @@ Per scan (``update``), with the stage modules of ``slamgym.evaluation.frontends.
 The initial guess of T is the previous T (constant velocity).
 
 Defaults are LeGO-LOAM's for the VLP-16 (7 ground ring pairs, 10 deg, 60 deg segmentation,
-clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 curvature thresholds), except where
+clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 flat threshold), except where
 measured here; see the class docstring.
 """
 
@@ -58,6 +58,21 @@ class LidarOdometry(Frontend):
     ``max_match_m``: largest distance to a previous feature; ``rounds``: plane-then-edge
     alternations; ``lm_iterations`` per step; ``huber_m``: residual scale of the robust
     weights; ``deskew``: constant-motion deskew on (off: every point as measured).
+
+    Measured on a recorded Static drive (600 scans, 46 m, a straight then a 180 deg turn, 2 cm
+    range noise), error at the end against ground truth:
+
+    * LeGO-LOAM's edge threshold 0.1 m^2 lets range noise through: the curvature of a flat
+      wall with 2 cm noise averages 110 sigma^2 = 0.044 m^2, so in a region without a corner
+      the "sharp" points are noise on a wall, which slide with the robot and pull towards no
+      motion. 1.0 m^2: heading error after the turn 1.1 deg (0.1: 1.8 deg; 0.5: 1.4 deg),
+      position 0.24 m (0.26, 0.22);
+    * ``rounds`` 2 and 3 gave the same trajectory (to 1 mm); 2 is 20 % cheaper;
+    * re-deskewing with the estimate inside the iterations (LOAM) made roll and z oscillate
+      and diverge (z off by 14 m after 46 m); deskewing once with the guess is stable.
+
+    What is left: forward motion ~1 % short on straights, and a pitch bias of a few mdeg per
+    scan in turns that shows as z drift (0.17 m over the 46 m).
     """
 
     name = "lidar"
@@ -72,7 +87,7 @@ class LidarOdometry(Frontend):
         n_sharp: int = 2,
         n_less_sharp: int = 20,
         n_flat: int = 4,
-        edge_threshold: float = 0.1,
+        edge_threshold: float = 1.0,
         flat_threshold: float = 0.1,
         max_match_m: float = 1.0,
         rounds: int = 2,

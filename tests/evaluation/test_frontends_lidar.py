@@ -49,7 +49,7 @@ def test_config_is_plain_data_and_protocol_errors(name):
 @pytest.mark.parametrize("name", NAMES)
 def test_known_motion_between_two_scans(name):
     """Two static scans 10 cm / 3 cm / 2 deg apart (2 cm range noise): recovered to < 1 cm and
-    < 0.1 deg (measured: 5-6 mm, 0.06 deg; noise-free 3.5 mm, 0.007 deg, the edge points being
+    < 0.1 deg (measured: 4.8 mm, 0.02 deg; noise-free 4.3 mm, 0.005 deg, the edge points being
     the pixels nearest each corner, not the corners)."""
     rng = np.random.default_rng(0)
     fe = make_frontend(name)
@@ -90,8 +90,8 @@ TURN = np.array([0.6, 0.0, 0.0, 0.0, 0.0, 0.8])  # 0.6 m/s while turning 0.8 rad
 
 
 def test_lidar_deskew_tracks_a_turn():
-    """9 scans of a 0.8 rad/s turn: deskewed, within 2 cm / 0.3 deg (measured 7 mm, 0.15 deg);
-    without deskew each scan is smeared by 4.6 deg and 6 cm (measured 13 mm, 0.45 deg)."""
+    """9 scans of a 0.8 rad/s turn: deskewed, within 2 cm / 0.3 deg (measured 2 mm, 0.10 deg);
+    without deskew each scan is smeared by 4.6 deg and 6 cm (measured 8 mm, 0.50 deg)."""
     err, truth = _drive("lidar", TURN)
     assert np.linalg.norm(truth[:3, 3]) > 0.5
     deskewed = (np.linalg.norm(err[:3, 3]), _rot_deg(err[:3, :3]))
@@ -103,7 +103,7 @@ def test_lidar_deskew_tracks_a_turn():
 
 
 def test_lidar_inertial_tracks_a_turn():
-    """The same turn, deskewed by the gyro (measured 4 mm, 0.14 deg)."""
+    """The same turn, deskewed by the gyro (measured 2 mm, 0.10 deg)."""
     err, _ = _drive("lidar-inertial", TURN)
     print(f"\nlidar-inertial turn: {np.linalg.norm(err[:3, 3])}, {_rot_deg(err[:3, :3])}")
     assert np.linalg.norm(err[:3, 3]) < 0.02 and _rot_deg(err[:3, :3]) < 0.3
@@ -145,7 +145,9 @@ def test_static_15s_close_but_not_exact(static_run, name):
     est, truth = rows[-1][0][name], rows[-1][1]
     assert distance > 9.0
     error = np.linalg.norm(est[:3, 3] - truth[:3, 3])
-    # measured: 0.13 m over 11.7 m (1.1 %; 0.07 m at 3.7 m: the floor's ring pattern and
-    # the start from rest), the heading within 0.3 deg; 2 cm range noise is on
+    heading = _rot_deg(np.linalg.inv(truth[:3, :3]) @ est[:3, :3])
+    print(f"\n{name}: {error:.3f} m over {distance:.1f} m, rotation error {heading:.2f} deg")
+    # measured: 0.15 m over 11.7 m (1.3 %: the start from rest, forward motion ~1 % short),
+    # rotation error (all axes) 0.63 deg; 2 cm range noise is on
     assert 0.005 < error < 0.03 * distance
-    assert _rot_deg(np.linalg.inv(truth[:3, :3]) @ est[:3, :3]) < 1.0
+    assert heading < 1.0
