@@ -35,11 +35,26 @@ def _lidar_inertial(**kw) -> Frontend:
     return LidarInertialOdometry(**kw)
 
 
+def _vineslam(prior: str):
+    """Factory of the ``vineslam`` particle filter on the odometry ``prior``."""
+
+    def make(**kw) -> Frontend:
+        from slamgym.evaluation.frontends.vineslam import VineSlam
+
+        return VineSlam(prior=kw.pop("prior", prior), **kw)
+
+    return make
+
+
 FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "wheel": _wheel,
     "kiss-icp": _kiss_icp,
     "lidar": _lidar,
     "lidar-inertial": _lidar_inertial,
+    "vineslam": _vineslam("wheel"),  # the best prior as measured (see vineslam.py)
+    "vineslam-wheel": _vineslam("wheel"),
+    "vineslam-lidar": _vineslam("lidar"),
+    "vineslam-lidar-inertial": _vineslam("lidar-inertial"),
 }
 
 

@@ -1,0 +1,255 @@
+"""VineSLAM-style particle-filter SLAM (seed section 2.5; Aguiar et al.), our implementation.
+
+Per scan (``update``), one stage per comment in :meth:`VineSlam.update`:
+
+1. prior: the odometry front-end named by ``prior`` (``wheel``, ``lidar``, ``lidar-inertial``;
+   the seed's contribution was swapping it) gives its pose; its motion since the last scan,
+   ``delta`` = base_link(k-1)<-base_link(k), drives the filter;
+2. deskew: every point moved into the LiDAR frame at the end of the revolution with that motion;
+3. features (base_link): corners and planars from the curvature along each ring (LeGO-LOAM's
+   stages, :mod:`.vineslam_pf.features`), semiplanes by RANSAC with convex hulls
+   (:mod:`.vineslam_pf.semiplanes`);
+4. predict: each particle moves by ``delta`` plus noise growing with it
+   (:mod:`.vineslam_pf.motion`);
+5. weight: log-likelihood of the features against the voxel-grid map of features and of the
+   semiplanes against the mapped semiplanes (:mod:`.vineslam_pf.likelihood`);
+6. estimate: the weighted mean of the particles (or the best one), returned as odom<-base_link;
+7. resample: systematic, when the effective sample size falls below ``resample_ess`` x N;
+8. map: the scan's features and semiplanes inserted at the estimate, semiplanes merged.
+
+Frames: the map frame is odom (base_link at the start). The estimate is the filter's, so unlike
+the prior it can correct z, roll and pitch (floor, ramps) and the prior's drift as long as the
+map holds; there is no loop closure (the seed: "drift is not corrected over time").
+"""
+
+from __future__ import annotations
+
+import time as _time
+from typing import Any
+
+import numpy as np
+
+from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.vineslam_pf.features import (
+    FeatureConfig,
+    extract_features,
+    voxel_first,
+)
+from slamgym.evaluation.frontends.vineslam_pf.likelihood import (
+    associate,
+    point_log_likelihood,
+    semiplane_log_likelihood,
+)
+from slamgym.evaluation.frontends.vineslam_pf.motion import MotionNoise, deskew, propagate
+from slamgym.evaluation.frontends.vineslam_pf.particles import ParticleSet
+from slamgym.evaluation.frontends.vineslam_pf.resampling import (
+    effective_sample_size,
+    systematic_resample,
+)
+from slamgym.evaluation.frontends.vineslam_pf.semiplanes import SemiplaneMap, fit_semiplanes
+from slamgym.evaluation.frontends.vineslam_pf.voxel_map import FeatureVoxelMap
+
+PRIORS = ("wheel", "lidar", "lidar-inertial")
+
+
+def make_prior(name: str) -> Frontend:
+    """The odometry front-end used as motion prior, by registry name."""
+    from slamgym.evaluation.frontends import FRONTENDS
+
+    if name not in PRIORS:
+        raise ValueError(f"vineslam prior must be one of {', '.join(PRIORS)}; got {name!r}")
+    if name not in FRONTENDS:
+        raise ValueError(
+            f"vineslam prior {name!r} is not available: no front-end {name!r} is registered "
+            f"(registered: {', '.join(sorted(FRONTENDS))})"
+        )
+    return FRONTENDS[name]()
+
+
+class VineSlam(Frontend):
+    """Particle-filter SLAM on point features and semiplanes.
+
+    Args:
+        prior: odometry front-end for the prediction step (``wheel``, ``lidar``,
+            ``lidar-inertial``; must be registered).
+        particles: particle count N.
+        noise: motion noise (:class:`~.vineslam_pf.motion.MotionNoise`); default per prior.
+        sigma_point: std (m) of the feature-to-map distance; ``n_eff_corners`` /
+            ``n_eff_planars``: how many independent measurements a scan's features count as.
+        sigma_angle (rad) / sigma_plane (m): semiplane normal and plane-distance std.
+        resample_ess: resample when ESS < resample_ess * N.
+        estimate: ``"mean"`` (weighted mean) or ``"best"`` (highest weight); the map is
+            updated at the same pose.
+        voxel: feature-map voxel (m); ``truncation`` (m) distance cap of the lookup.
+        plane_voxel (m), plane_range (m): the cloud the semiplanes are fitted to.
+        seed: the filter's random generator (noise, RANSAC, resampling).
+    """
+
+    name = "vineslam"
+
+    def __init__(
+        self,
+        prior: str = "wheel",
+        particles: int = 100,
+        noise: MotionNoise | None = None,
+        sigma_point: float = 0.08,
+        n_eff_corners: float = 5.0,
+        n_eff_planars: float = 20.0,
+        sigma_angle: float = 0.005,
+        sigma_plane: float = 0.02,
+        resample_ess: float = 0.5,
+        estimate: str = "mean",
+        voxel: float = 0.3,
+        truncation: float = 0.3,
+        plane_voxel: float = 0.3,
+        plane_range: float = 25.0,
+        features: FeatureConfig | None = None,
+        seed: int = 0,
+    ) -> None:
+        if prior not in PRIORS:
+            raise ValueError(f"vineslam prior must be one of {', '.join(PRIORS)}; got {prior!r}")
+        if not isinstance(particles, int) or particles < 1:
+            raise ValueError(f"particles must be an integer >= 1, got {particles!r}")
+        if estimate not in ("mean", "best"):
+            raise ValueError(f"estimate must be 'mean' or 'best', got {estimate!r}")
+        if not 0.0 <= resample_ess <= 1.0:
+            raise ValueError(f"resample_ess must be in [0, 1], got {resample_ess!r}")
+        for key, value in (
+            ("sigma_point", sigma_point),
+            ("sigma_angle", sigma_angle),
+            ("sigma_plane", sigma_plane),
+            ("plane_voxel", plane_voxel),
+            ("plane_range", plane_range),
+        ):
+            if not value > 0:
+                raise ValueError(f"{key} must be > 0, got {value!r}")
+        self.prior_name = prior
+        self.n = particles
+        self.noise = noise if noise is not None else MotionNoise()
+        self.sigma_point, self.n_eff = float(sigma_point), (n_eff_corners, n_eff_planars)
+        self.sigma_angle, self.sigma_plane = float(sigma_angle), float(sigma_plane)
+        self.resample_ess, self.estimate = float(resample_ess), estimate
+        self.voxel, self.truncation = float(voxel), float(truncation)
+        self.plane_voxel, self.plane_range = float(plane_voxel), float(plane_range)
+        self.feature_cfg = features if features is not None else FeatureConfig()
+        self.seed = seed
+        self.prior = make_prior(prior)  # fails now, with a clear message, if it is missing
+        self.spec: FrontendSpec | None = None
+        self.timing: dict[str, float] = {}
+
+    def reset(self, spec: FrontendSpec) -> None:
+        self.spec = spec
+        self.prior.reset(spec)
+        self.rng = np.random.default_rng(self.seed)
+        self._T_bl = np.asarray(spec.extrinsics["lidar"], dtype=float)  # base_link<-lidar
+        self._T_bl_inv = np.linalg.inv(self._T_bl)
+        self.particles = ParticleSet.around(np.eye(4), self.n)
+        self.corners = FeatureVoxelMap("line", self.voxel, self.truncation)
+        self.planars = FeatureVoxelMap("plane", self.voxel, self.truncation)
+        self.semiplanes = SemiplaneMap()
+        self._prior_pose: np.ndarray | None = None
+        self._pose = np.eye(4)
+        self.resamples = 0
+        self.timing = {}
+
+    def _tick(self, stage: str, t0: float) -> float:
+        t1 = _time.perf_counter()
+        self.timing[stage] = self.timing.get(stage, 0.0) + (t1 - t0)
+        return t1
+
+    def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
+        if self.spec is None:
+            raise RuntimeError("VineSlam.update() before reset(spec)")
+        t0 = _time.perf_counter()
+        # 1. prior: its motion since the last scan
+        prior_pose = np.asarray(self.prior.update(obs, time), dtype=float)
+        if self._prior_pose is None:
+            self._prior_pose = prior_pose
+        delta = np.linalg.inv(self._prior_pose) @ prior_pose
+        self._prior_pose = prior_pose
+        t0 = self._tick("prior", t0)
+        points, times, rings = self.spec.lidar_points(obs["lidar"])
+        if len(points) == 0:  # the reset observation has no revolution yet
+            propagate(self.particles, delta, MotionNoise(0, 0, 0, 0, 0, 0), self.rng)
+            self._pose = self.particles.mean()
+            return self._pose.copy()
+        # 2. deskew into the LiDAR frame at the end of the revolution
+        period = self.spec.lidar_period
+        delta_lidar = self._T_bl_inv @ delta @ self._T_bl
+        points = deskew(points, np.clip(times / period, 0.0, 1.0), delta_lidar)
+        t0 = self._tick("deskew", t0)
+        # 3. features (base_link): corners, planars, semiplanes
+        sp = self.spec
+        corners, planars = extract_features(
+            points,
+            times,
+            rings,
+            sp.lidar_rings,
+            sp.lidar_columns,
+            period,
+            self.feature_cfg,
+            self.rng,
+        )
+        Rb, tb = self._T_bl[:3, :3], self._T_bl[:3, 3]
+        corners, planars = corners @ Rb.T + tb, planars @ Rb.T + tb
+        t0 = self._tick("features", t0)
+        near = points[np.linalg.norm(points, axis=1) < self.plane_range] @ Rb.T + tb
+        planes = fit_semiplanes(near[voxel_first(near, self.plane_voxel)], self.rng)
+        t0 = self._tick("semiplanes", t0)
+        # 4. predict
+        propagate(self.particles, delta, self.noise, self.rng)
+        t0 = self._tick("predict", t0)
+        # 5. weight
+        if len(self.corners) + len(self.planars) > 0:
+            p = self.particles
+            ref = p.mean()
+            ll = point_log_likelihood(
+                p.R, p.t, corners, self.corners, self.sigma_point, self.n_eff[0]
+            )
+            ll += point_log_likelihood(
+                p.R, p.t, planars, self.planars, self.sigma_point, self.n_eff[1]
+            )
+            pairs = associate(planes, self.semiplanes, ref[:3, :3], ref[:3, 3])
+            ll += semiplane_log_likelihood(p.R, p.t, pairs, self.sigma_angle, self.sigma_plane)
+            p.log_w = p.log_w + ll
+            p.log_w -= p.log_w.max()
+        t0 = self._tick("weight", t0)
+        # 6. estimate
+        pose = self.particles.mean() if self.estimate == "mean" else self.particles.best()
+        # 7. resample
+        if effective_sample_size(self.particles.weights) < self.resample_ess * self.n:
+            idx = systematic_resample(self.particles.weights, self.rng)
+            self.particles = self.particles.select(idx)
+            self.resamples += 1
+        t0 = self._tick("estimate+resample", t0)
+        # 8. map at the estimate
+        R, t = pose[:3, :3], pose[:3, 3]
+        self.corners.insert(corners @ R.T + t)
+        self.planars.insert(planars @ R.T + t)
+        for s in planes:
+            self.semiplanes.add(s.transformed(R, t))
+        self._tick("map", t0)
+        self._pose = pose
+        return pose.copy()
+
+    def config(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "prior": self.prior_name,
+            "prior_config": self.prior.config(),
+            "particles": self.n,
+            "noise": dict(self.noise.__dict__),
+            "sigma_point": self.sigma_point,
+            "n_eff_corners": self.n_eff[0],
+            "n_eff_planars": self.n_eff[1],
+            "sigma_angle": self.sigma_angle,
+            "sigma_plane": self.sigma_plane,
+            "resample_ess": self.resample_ess,
+            "estimate": self.estimate,
+            "voxel": self.voxel,
+            "truncation": self.truncation,
+            "plane_voxel": self.plane_voxel,
+            "plane_range": self.plane_range,
+            "features": dict(self.feature_cfg.__dict__),
+            "seed": self.seed,
+        }

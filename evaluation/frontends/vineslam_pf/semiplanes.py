@@ -1,0 +1,227 @@
+"""Semiplanes: planes found by RANSAC, bounded by the convex hull of their inliers.
+
+A semiplane (VineSLAM, Aguiar et al.) is a plane ``n . x = d`` (unit normal ``n``, offset
+``d`` in metres) with a centroid and a convex boundary, here the convex hull of its inliers
+projected into the plane (``scipy.spatial.ConvexHull``), stored as 3-D vertices in order. In a
+hall they are the floor, the walls, the ceiling, ramps and the sides of large machines.
+
+* :func:`fit_semiplanes`: sequential RANSAC on a scan (largest plane first, its inliers
+  removed, repeat), each plane refined by least squares (SVD) on its inliers.
+* :func:`hulls_overlap`: whether two semiplanes' hulls touch, within a margin, in the plane
+  of the first (separating-axis test on the two convex polygons).
+* :class:`SemiplaneMap`: the mapped semiplanes; :meth:`SemiplaneMap.add` merges an observed
+  one into every mapped one that is the same plane (close normals, small plane distance,
+  overlapping hulls) or appends it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+
+class SemiplaneError(ValueError):
+    """Invalid semiplane data or parameters."""
+
+
+def plane_basis(normal: np.ndarray) -> np.ndarray:
+    """(2,3) two orthonormal in-plane axes for the unit ``normal``."""
+    a = np.array([1.0, 0.0, 0.0]) if abs(normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = np.cross(normal, a)
+    u /= np.linalg.norm(u)
+    return np.stack([u, np.cross(normal, u)])
+
+
+@dataclass
+class Semiplane:
+    """``normal`` (3,) unit, ``offset`` d (m) with normal . x = d, ``centroid`` (3,),
+    ``hull`` (H,3) boundary vertices in order, ``n_points`` inliers it was fitted to."""
+
+    normal: np.ndarray
+    offset: float
+    centroid: np.ndarray
+    hull: np.ndarray
+    n_points: int
+
+    def transformed(self, R: np.ndarray, t: np.ndarray) -> Semiplane:
+        """The same semiplane seen from another frame: x' = R x + t."""
+        n = R @ self.normal
+        c = R @ self.centroid + t
+        return Semiplane(n, float(n @ c), c, self.hull @ R.T + t, self.n_points)
+
+    @property
+    def area(self) -> float:
+        """Hull area (m^2)."""
+        xy = (self.hull - self.centroid) @ plane_basis(self.normal).T
+        x, y = xy[:, 0], xy[:, 1]
+        return 0.5 * abs(float(x @ np.roll(y, -1) - y @ np.roll(x, -1)))
+
+
+def _hull_in_plane(points: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray | None:
+    """Ordered hull vertices (H,3) of ``points`` projected onto the plane; None if flat."""
+    B = plane_basis(normal)
+    xy = points @ B.T
+    if len(xy) > 64:  # the support points along 64 directions hold the hull's vertices
+        a = np.linspace(0.0, 2.0 * np.pi, 64, endpoint=False)
+        xy = xy[np.unique(np.argmax(xy @ np.stack([np.cos(a), np.sin(a)]), axis=0))]
+    try:
+        hull = ConvexHull(xy)
+    except (QhullError, ValueError):
+        return None
+    v = xy[hull.vertices]  # counter-clockwise in 2-D
+    return v @ B + offset * normal
+
+
+def _refine(points: np.ndarray) -> tuple[np.ndarray, float]:
+    """Least-squares plane (normal, offset) through ``points``: smallest singular vector."""
+    c = points.mean(0)
+    _, _, vt = np.linalg.svd(points - c, full_matrices=False)
+    n = vt[2]
+    return n, float(n @ c)
+
+
+def fit_semiplanes(
+    points: np.ndarray,
+    rng: np.random.Generator,
+    max_planes: int = 6,
+    threshold: float = 0.05,
+    min_inliers: int = 80,
+    iterations: int = 120,
+    score_points: int = 600,
+) -> list[Semiplane]:
+    """Semiplanes of a cloud (M,3), largest first. ``threshold`` (m) inlier distance,
+    ``min_inliers`` the smallest plane kept, ``iterations`` RANSAC hypotheses per plane (drawn
+    with ``rng``, scored all at once on a random subset of ``score_points`` of the points;
+    the winner's inliers are then taken from all of them)."""
+    points = np.asarray(points, dtype=float)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise SemiplaneError(f"points must be (M,3), got {points.shape}")
+    if threshold <= 0 or min_inliers < 3 or iterations < 1 or max_planes < 1:
+        raise SemiplaneError(
+            f"need threshold > 0, min_inliers >= 3, iterations >= 1, max_planes >= 1; got "
+            f"{threshold}, {min_inliers}, {iterations}, {max_planes}"
+        )
+    out: list[Semiplane] = []
+    rest = points
+    while len(out) < max_planes and len(rest) >= min_inliers:
+        tri = rest[rng.integers(0, len(rest), (iterations, 3))]
+        n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        norm = np.linalg.norm(n, axis=1)
+        good = norm > 1e-9
+        if not good.any():
+            break
+        n = n[good] / norm[good, None]
+        d = np.einsum("ij,ij->i", n, tri[good, 0])
+        sub = rest if len(rest) <= score_points else rest[rng.integers(0, len(rest), score_points)]
+        counts = (np.abs(sub @ n.T - d) < threshold).sum(0)
+        best = int(np.argmax(counts))
+        if counts[best] * len(rest) < min_inliers * len(sub):
+            break
+        inl = np.abs(rest @ n[best] - d[best]) < threshold
+        normal, offset = _refine(rest[inl])
+        inl = np.abs(rest @ normal - offset) < threshold
+        if inl.sum() < min_inliers:
+            break
+        normal, offset = _refine(rest[inl])
+        hull = _hull_in_plane(rest[inl], normal, offset)
+        if hull is not None:
+            c = rest[inl].mean(0)
+            c = c - (normal @ c - offset) * normal
+            out.append(Semiplane(normal, offset, c, hull, int(inl.sum())))
+        rest = rest[~inl]
+    return out
+
+
+def hulls_overlap(a: Semiplane, b: Semiplane, margin: float = 0.0) -> bool:
+    """Whether the hulls of ``a`` and ``b``, projected into ``a``'s plane, come within
+    ``margin`` (m) of each other (separating-axis test of two convex polygons)."""
+    B = plane_basis(a.normal)
+    pa, pb = a.hull @ B.T, b.hull @ B.T
+    for poly in (pa, pb):
+        edges = np.roll(poly, -1, axis=0) - poly
+        axes = np.c_[edges[:, 1], -edges[:, 0]]
+        length = np.linalg.norm(axes, axis=1)
+        axes = axes[length > 1e-12] / length[length > 1e-12, None]
+        sa, sb = pa @ axes.T, pb @ axes.T
+        gap = np.maximum(sb.min(0) - sa.max(0), sa.min(0) - sb.max(0))
+        if np.any(gap > margin):
+            return False
+    return True
+
+
+def same_plane(
+    a: Semiplane, b: Semiplane, max_angle: float, max_distance: float, margin: float
+) -> bool:
+    """Close normals (rad), each centroid within ``max_distance`` (m) of the other's plane,
+    hulls within ``margin`` (m)."""
+    if abs(float(a.normal @ b.normal)) < math.cos(max_angle):
+        return False
+    if abs(float(a.normal @ b.centroid) - a.offset) > max_distance:
+        return False
+    if abs(float(b.normal @ a.centroid) - b.offset) > max_distance:
+        return False
+    return hulls_overlap(a, b, margin)
+
+
+def merge(a: Semiplane, b: Semiplane) -> Semiplane:
+    """One semiplane for two views of the same plane: normal and centroid averaged with the
+    inlier counts as weights, the hull of both hulls projected onto the merged plane."""
+    nb = b.normal if a.normal @ b.normal >= 0 else -b.normal
+    wa, wb = a.n_points, b.n_points
+    n = wa * a.normal + wb * nb
+    n /= np.linalg.norm(n)
+    c = (wa * a.centroid + wb * b.centroid) / (wa + wb)
+    d = float(n @ c)
+    verts = np.concatenate([a.hull, b.hull])
+    verts = verts - np.outer(verts @ n - d, n)
+    hull = _hull_in_plane(verts, n, d)
+    if hull is None:
+        hull = verts
+    return Semiplane(n, d, c, hull, wa + wb)
+
+
+@dataclass(frozen=True)
+class MatchConfig:
+    """Same-plane test: ``max_angle`` (rad) between normals, ``max_distance`` (m) of the
+    centroids from the other plane, ``margin`` (m) between hulls."""
+
+    max_angle: float = math.radians(8.0)
+    max_distance: float = 0.25
+    margin: float = 0.5
+
+
+class SemiplaneMap:
+    """The mapped semiplanes (map frame)."""
+
+    def __init__(self, match: MatchConfig = MatchConfig()) -> None:
+        self.match = match
+        self.planes: list[Semiplane] = []
+
+    def __len__(self) -> int:
+        return len(self.planes)
+
+    def find(self, s: Semiplane) -> list[int]:
+        """Indices of the mapped semiplanes that are the same plane as ``s``."""
+        m = self.match
+        return [
+            i
+            for i, p in enumerate(self.planes)
+            if same_plane(p, s, m.max_angle, m.max_distance, m.margin)
+        ]
+
+    def add(self, s: Semiplane) -> int:
+        """Merge ``s`` (map frame) into all matching semiplanes (which become one), or
+        append it; returns its index in :attr:`planes`."""
+        hits = self.find(s)
+        if not hits:
+            self.planes.append(s)
+            return len(self.planes) - 1
+        merged = s
+        for i in hits:
+            merged = merge(self.planes[i], merged)
+        keep = [p for i, p in enumerate(self.planes) if i not in hits]
+        self.planes = keep + [merged]
+        return len(self.planes) - 1
