@@ -31,6 +31,8 @@ RECORD_FIELDS = (
     "coverage",
     "distance_m",
     "seconds_per_scan",
+    "loop_closures",  # closures accepted (front-ends with loop closure, else null)
+    "false_closures",  # of those, off the ground truth by > 0.5 m or > 5 deg
     "error",  # why a metric could not be computed (e.g. a path shorter than Δ), else null
 )
 
@@ -271,8 +273,27 @@ def markdown_tables(records: list[dict], config: BenchConfig) -> str:
         ],
         markdown=True,
     )
+    closing = [
+        fe
+        for fe in dict.fromkeys(r["frontend"] for r in records)
+        if any(r["frontend"] == fe and r.get("loop_closures") is not None for r in records)
+    ]
+    closures = _render(
+        [["front-end", *dict.fromkeys(r["scenario"] for r in records)]]
+        + [
+            [fe]
+            + [
+                f"{r['loop_closures']} ({r['false_closures']} false)"
+                for r in records
+                if r["frontend"] == fe and r["delta_m"] == DELTAS[0]
+            ]
+            for fe in closing
+        ],
+        markdown=True,
+    )
     return (
         f"# slamgym bench: {config.laps:g} laps, seed {', '.join(map(str, config.seed_list))}\n\n"
         + format_tables(records, markdown=True)
         + f"\n\n### ms per scan\n\n{speed}"
+        + (f"\n\n### loop closures accepted (false)\n\n{closures}" if closing else "")
     )

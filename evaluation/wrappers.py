@@ -26,12 +26,36 @@ from slamgym.evaluation.metrics import evaluate
 from slamgym.evaluation.trajectory import Trajectory
 
 RESULT_FIELDS = ("ate_m", "rte_pct", "rre_deg_per_m", "coverage", "distance_m", "n_poses")
+# a loop closure is false if its relative pose is off the ground truth's by more than this
+FALSE_CLOSURE_M = 0.5
+FALSE_CLOSURE_DEG = 5.0
+
+
+def judge_closures(stamps, gt_poses, closures) -> list[bool]:
+    """For each closure ``(stamp_i, stamp_j, T_i_j)`` (base_link_i<-base_link_j) whether it is
+    false: its error against the true base_link_i<-base_link_j exceeds 0.5 m or 5 deg."""
+    stamps = np.asarray(stamps, dtype=float)
+    verdicts = []
+    for t_i, t_j, T_ij in closures:
+        i, j = (int(np.argmin(np.abs(stamps - t))) for t in (t_i, t_j))
+        for t, k in ((t_i, i), (t_j, j)):
+            if abs(stamps[k] - t) > 1e-6:
+                raise ValueError(f"closure stamp {t!r} s is not an observation's time")
+        true = np.linalg.inv(gt_poses[i]) @ gt_poses[j]
+        err = np.linalg.inv(true) @ np.asarray(T_ij, dtype=float)
+        angle = np.degrees(np.arccos(np.clip((np.trace(err[:3, :3]) - 1) / 2, -1.0, 1.0)))
+        verdicts.append(
+            bool(np.linalg.norm(err[:3, 3]) > FALSE_CLOSURE_M or angle > FALSE_CLOSURE_DEG)
+        )
+    return verdicts
 
 
 class SlamEvaluation(gym.Wrapper):
     """Attach front-ends ``{name: frontend}``; at episode end ``info["slam"][name]`` holds
     ``ate_m, rte_pct, rre_deg_per_m, coverage, distance_m, n_poses`` (Δ = ``delta_m``) and
-    ``seconds_per_scan`` (the front-end's mean update time)."""
+    ``seconds_per_scan`` (the front-end's mean update time); for front-ends with a
+    ``loop_closures()`` method, ``loop_closures`` (accepted) and ``false_closures`` (judged
+    against ground truth by :func:`judge_closures`), else None."""
 
     def __init__(self, env: gym.Env, frontends: dict, delta_m: float = 10.0) -> None:
         super().__init__(env)
@@ -99,5 +123,10 @@ class SlamEvaluation(gym.Wrapper):
             else:
                 record = {field: getattr(result, field) for field in RESULT_FIELDS}
             record["seconds_per_scan"] = self.seconds_per_scan(name)
+            closures = getattr(self.frontends[name], "loop_closures", None)
+            record["loop_closures"] = record["false_closures"] = None  # no loop closure
+            if closures is not None:  # judged here, after the run: never seen by the front-end
+                false = judge_closures(gt.stamps, gt.poses, closures())
+                record["loop_closures"], record["false_closures"] = len(false), sum(false)
             out[name] = record
         return out

@@ -35,6 +35,18 @@ def _lidar_inertial(**kw) -> Frontend:
     return LidarInertialOdometry(**kw)
 
 
+def _kiss_slam(**kw) -> Frontend:
+    from slamgym.evaluation.frontends.kiss_slam import KissSlamFrontend
+
+    return KissSlamFrontend(**kw)
+
+
+def _slamgym_pgo(**kw) -> Frontend:
+    from slamgym.evaluation.frontends.slamgym_pgo import SlamgymPgo
+
+    return SlamgymPgo(**kw)
+
+
 def _vineslam(prior: str):
     """Factory of the ``vineslam`` particle filter on the odometry ``prior``."""
 
@@ -51,6 +63,8 @@ FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "kiss-icp": _kiss_icp,
     "lidar": _lidar,
     "lidar-inertial": _lidar_inertial,
+    "kiss-slam": _kiss_slam,
+    "slamgym-pgo": _slamgym_pgo,
     "vineslam": _vineslam("wheel"),  # the best prior as measured (see vineslam.py)
     "vineslam-wheel": _vineslam("wheel"),
     "vineslam-lidar": _vineslam("lidar"),

@@ -1,0 +1,138 @@
+"""The pose graph: one Pose3 variable per keyframe (odom<-base_link), solved by GTSAM's iSAM2.
+
+Factors: a prior that pins keyframe 0 (the odom frame is the start pose), relative-pose
+(between) factors from odometry between consecutive keyframes, optional wheel factors, and loop
+closure factors wrapped in a robust (Huber) kernel, so one closure that slipped through the
+checks is down-weighted instead of bending the whole graph.
+
+GTSAM's Pose3 tangent order is (rotation xyz, translation xyz); all sigmas here follow it.
+iSAM2 relinearises only what a new factor touches, so an odometry factor costs ~1 ms; after a
+closure :meth:`PoseGraph.add_loop` runs extra iSAM2 iterations to let the loop settle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class GraphError(ValueError):
+    """A factor that names a missing keyframe, or a bad noise model."""
+
+
+def _sigmas(sigmas) -> np.ndarray:
+    s = np.asarray(sigmas, dtype=float).reshape(-1)
+    if s.shape != (6,) or not np.all(np.isfinite(s)) or np.any(s <= 0):
+        raise GraphError(f"sigmas = {sigmas!r}; expected 6 positive numbers (rot xyz, trans xyz)")
+    return s
+
+
+class PoseGraph:
+    """Keyframe pose graph. ``huber_k``: the loop kernel's threshold in whitened units (sigmas);
+    ``relinearize_threshold``: iSAM2's (rad / m); ``loop_iterations``: extra iSAM2 updates
+    after a closure."""
+
+    def __init__(
+        self,
+        huber_k: float = 1.345,
+        relinearize_threshold: float = 0.01,
+        loop_iterations: int = 3,
+    ) -> None:
+        import gtsam
+
+        self._gtsam = gtsam
+        params = gtsam.ISAM2Params()
+        params.setRelinearizeThreshold(float(relinearize_threshold))
+        params.relinearizeSkip = 1
+        self.isam = gtsam.ISAM2(params)
+        self.huber_k = float(huber_k)
+        self.loop_iterations = int(loop_iterations)
+        self.n = 0
+        self._estimate: dict[int, np.ndarray] = {}
+
+    def _pending(self):
+        return self._gtsam.NonlinearFactorGraph(), self._gtsam.Values()
+
+    def add_first(self, pose: np.ndarray, sigmas=(1e-6,) * 6) -> int:
+        """Keyframe 0 at ``pose``, held there by a tight prior."""
+        if self.n:
+            raise GraphError("add_first() on a graph that already has keyframes")
+        gt = self._gtsam
+        graph, values = self._pending()
+        noise = gt.noiseModel.Diagonal.Sigmas(_sigmas(sigmas))
+        graph.add(gt.PriorFactorPose3(0, gt.Pose3(np.asarray(pose, float)), noise))
+        values.insert(0, gt.Pose3(np.asarray(pose, float)))
+        self.isam.update(graph, values)
+        self.n = 1
+        self._refresh()
+        return 0
+
+    def add_next(self, relative: np.ndarray, sigmas, extra: list | None = None) -> int:
+        """A new keyframe after the last one, by the odometry's base_link_prev<-base_link_new
+        ``relative`` with ``sigmas``. ``extra``: more between factors onto the new keyframe,
+        ``(i, T_i_new, sigmas_or_6x6_information, robust)`` (e.g. wheel odometry)."""
+        if not self.n:
+            raise GraphError("add_next() before add_first()")
+        gt = self._gtsam
+        k = self.n
+        graph, values = self._pending()
+        rel = gt.Pose3(np.asarray(relative, float))
+        graph.add(gt.BetweenFactorPose3(k - 1, k, rel, self._noise(sigmas, robust=False)))
+        for i, T, noise, robust in extra or []:
+            self._check(i)
+            graph.add(
+                gt.BetweenFactorPose3(
+                    i, k, gt.Pose3(np.asarray(T, float)), self._noise(noise, robust)
+                )
+            )
+        values.insert(k, gt.Pose3(self._estimate[k - 1] @ np.asarray(relative, float)))
+        self.isam.update(graph, values)
+        self.n += 1
+        self._refresh()
+        return k
+
+    def add_loop(self, i: int, j: int, T_i_j: np.ndarray, sigmas) -> None:
+        """A loop closure: base_link_i<-base_link_j measured as ``T_i_j``, Huber-robust."""
+        self._check(i)
+        self._check(j)
+        gt = self._gtsam
+        graph, values = self._pending()
+        graph.add(
+            gt.BetweenFactorPose3(
+                i, j, gt.Pose3(np.asarray(T_i_j, float)), self._noise(sigmas, robust=True)
+            )
+        )
+        self.isam.update(graph, values)
+        for _ in range(self.loop_iterations):
+            self.isam.update()
+        self._refresh()
+
+    def pose(self, k: int) -> np.ndarray:
+        """The current optimised odom<-base_link of keyframe ``k``."""
+        self._check(k)
+        return self._estimate[k].copy()
+
+    def poses(self) -> np.ndarray:
+        return np.array([self._estimate[k] for k in range(self.n)])
+
+    def _check(self, k: int) -> None:
+        if not (0 <= int(k) < self.n):
+            raise GraphError(f"keyframe {k!r} is not in the graph (0..{self.n - 1})")
+
+    def _noise(self, noise, robust: bool):
+        gt = self._gtsam
+        arr = np.asarray(noise, dtype=float)
+        if arr.shape == (6, 6):
+            if not np.all(np.isfinite(arr)) or np.any(np.linalg.eigvalsh(arr) <= 0):
+                raise GraphError("information matrix is not positive definite")
+            model = gt.noiseModel.Gaussian.Information(arr)
+        else:
+            model = gt.noiseModel.Diagonal.Sigmas(_sigmas(arr))
+        if robust:
+            model = gt.noiseModel.Robust.Create(
+                gt.noiseModel.mEstimator.Huber.Create(self.huber_k), model
+            )
+        return model
+
+    def _refresh(self) -> None:
+        values = self.isam.calculateEstimate()
+        self._estimate = {k: values.atPose3(k).matrix() for k in range(self.n)}

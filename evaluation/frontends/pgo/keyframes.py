@@ -1,0 +1,126 @@
+"""Keyframes: when to make one, and its local submap (the last few scans, deskewed and expressed
+in the keyframe's base_link).
+
+Deskewing: each LiDAR point was measured at its own firing time, while the odometry reports
+base_link at the end of the revolution. The motion over the scan is taken as constant: with
+M = end<-start (rotation vector w, translation t), base_link at fraction s of the scan is
+end<-s = M^(1-s), to first order rotation (1-s) w and translation (1-s) t, so a point fired at s
+is moved into the end frame by R((1-s) w) p + (1-s) t.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+from kiss_icp.voxelization import voxel_down_sample
+from scipy.spatial.transform import Rotation
+
+
+class KeyframeError(ValueError):
+    """Bad keyframe parameters or inputs."""
+
+
+def voxel_down(points: np.ndarray, voxel: float) -> np.ndarray:
+    """One point per ``voxel``-sized cube (kiss-icp's C++ voxeliser)."""
+    if len(points) == 0:
+        return np.zeros((0, 3))
+    return np.asarray(voxel_down_sample(np.asarray(points, dtype=float), float(voxel)))
+
+
+def deskew(points: np.ndarray, fraction: np.ndarray, motion: np.ndarray) -> np.ndarray:
+    """Points (M, 3) in base_link at their firing times -> base_link at the scan's end.
+    ``fraction``: (M,) 0 at the scan's start, 1 at its end; ``motion``: 4x4
+    base_link_start<-base_link_end over the scan."""
+    M = np.linalg.inv(motion)  # end<-start
+    w = Rotation.from_matrix(M[:3, :3]).as_rotvec()
+    back = (1.0 - np.asarray(fraction, dtype=float))[:, None]
+    return Rotation.from_rotvec(back * w).apply(points) + back * M[:3, 3]
+
+
+def moved(T_a: np.ndarray, T_b: np.ndarray) -> tuple[float, float]:
+    """(translation m, rotation rad) between two poses."""
+    delta = np.linalg.inv(T_a) @ T_b
+    angle = math.acos(np.clip((np.trace(delta[:3, :3]) - 1) / 2, -1.0, 1.0))
+    return float(np.linalg.norm(delta[:3, 3])), float(angle)
+
+
+@dataclass
+class Keyframe:
+    """A graph node: its id, stamp (s), the odometry's odom<-base_link then, the submap
+    (M, 3) in its base_link, and the distance (m) the odometry had travelled to it."""
+
+    id: int
+    stamp: float
+    odom: np.ndarray
+    points: np.ndarray
+    path_m: float
+    extra: dict = field(default_factory=dict)
+
+
+class SubmapBuffer:
+    """The last ``scans`` scans (deskewed, downsampled to ``voxel`` m, base_link at each end)
+    with their odometry poses, assembled on demand into one keyframe's frame."""
+
+    def __init__(self, scans: int = 5, voxel: float = 0.2, max_range: float = 30.0) -> None:
+        if scans < 1:
+            raise KeyframeError(f"scans = {scans!r}; expected >= 1")
+        if not (voxel > 0 and max_range > 0):
+            raise KeyframeError(f"voxel = {voxel!r}, max_range = {max_range!r}; expected > 0")
+        self.voxel = float(voxel)
+        self.max_range = float(max_range)
+        self._scans: deque = deque(maxlen=int(scans))
+
+    def add(self, points_base: np.ndarray, odom: np.ndarray) -> None:
+        """A deskewed scan in base_link (end of the scan) and odom<-base_link then."""
+        r = np.linalg.norm(points_base[:, :2], axis=1)
+        pts = voxel_down(points_base[r < self.max_range], self.voxel)
+        self._scans.append((pts, np.array(odom, dtype=float)))
+
+    def __len__(self) -> int:
+        return len(self._scans)
+
+    def submap(self, odom_key: np.ndarray) -> np.ndarray:
+        """All buffered scans in the frame whose odometry pose is ``odom_key``."""
+        inv = np.linalg.inv(odom_key)
+        parts = []
+        for pts, odom in self._scans:
+            T = inv @ odom
+            parts.append(pts @ T[:3, :3].T + T[:3, 3])
+        return voxel_down(np.concatenate(parts), self.voxel) if parts else np.zeros((0, 3))
+
+
+class KeyframePolicy:
+    """A new keyframe after ``distance`` m or ``angle`` rad of odometry motion."""
+
+    def __init__(self, distance: float = 1.5, angle: float = math.radians(15.0)) -> None:
+        if not (distance > 0 and angle > 0):
+            raise KeyframeError(f"distance = {distance!r}, angle = {angle!r}; expected > 0")
+        self.distance = float(distance)
+        self.angle = float(angle)
+
+    def due(self, last: np.ndarray, now: np.ndarray) -> bool:
+        d, a = moved(last, now)
+        return d >= self.distance or a >= self.angle
+
+
+def weak_direction(normals: np.ndarray) -> tuple[float, np.ndarray]:
+    """How well a submap's surfaces fix base_link's horizontal position, from its normals
+    (M, 3): the eigen-decomposition of mean(n_xy n_xy^T) over the normals of walls (|n_z| < 0.7;
+    the floor's and ceiling's would add only their noise). Returns (ratio, direction): the
+    smaller eigenvalue over the sum (0.5 when all horizontal directions are equally constrained,
+    near 0 between two parallel walls) and its unit eigenvector (3,) with z = 0, the direction
+    along which scan matching can slide."""
+    n = np.asarray(normals, dtype=float)
+    if n.ndim != 2 or n.shape[1] != 3 or len(n) == 0:
+        raise KeyframeError(f"normals of shape {n.shape}; expected (M >= 1, 3)")
+    xy = n[np.abs(n[:, 2]) < 0.7, :2]
+    if len(xy) == 0:
+        return 0.0, np.array([1.0, 0.0, 0.0])
+    vals, vecs = np.linalg.eigh(xy.T @ xy / len(xy))
+    total = float(vals.sum())
+    if total <= 0:
+        return 0.0, np.array([1.0, 0.0, 0.0])
+    return float(vals[0] / total), np.array([vecs[0, 0], vecs[1, 0], 0.0])

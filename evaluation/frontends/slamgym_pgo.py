@@ -1,0 +1,355 @@
+"""slamgym-pgo: any odometry front-end plus loop closure and a pose graph (the missing piece the
+seed's chapter 5 names).
+
+Per observation the odometry front-end (a registry name, ``kiss-icp`` by default, or a
+:class:`Frontend`) gives odom<-base_link; the scan is deskewed with that motion and buffered.
+Every ``keyframe_distance`` m / ``keyframe_angle`` of odometry motion a keyframe is made: a
+pose-graph node linked to the previous one by the odometry's relative pose, with a submap (the
+last few scans in its base_link), a Scan Context descriptor and an ICP-ready cloud.
+
+Loop closure, at each new keyframe k (:mod:`.pgo`):
+
+1. candidates: keyframes at least ``min_loop_path`` m of travel back whose optimised position is
+   within the drift-bounded search radius ``search_radius + drift_rate * travel`` of k's (so a
+   look-alike place elsewhere in the hall is never considered);
+2. appearance: the best Scan Context match among them below ``max_sc_distance``, whose yaw
+   agrees with the graph's prediction;
+3. geometry: point-to-plane ICP from the graph's prediction, with fitness / RMSE / degeneracy
+   tests (:mod:`.pgo.verification`), and the result within the same drift bound of the
+   prediction;
+4. agreement: a closure that moves k by more than ``confirm_translation`` m or
+   ``confirm_yaw`` is held until a second one, from another keyframe within
+   ``confirm_window`` keyframes, implies the same correction; both then enter the graph.
+   Closures that agree with the current graph to that tolerance enter at once.
+
+Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
+Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.pgo.graph import PoseGraph
+from slamgym.evaluation.frontends.pgo.keyframes import (
+    Keyframe,
+    KeyframePolicy,
+    SubmapBuffer,
+    deskew,
+    moved,
+    weak_direction,
+)
+from slamgym.evaluation.frontends.pgo.scan_context import ScanContext, ScanContextDatabase
+from slamgym.evaluation.frontends.pgo.verification import Checks, agrees, cloud, verify, yaw_of
+
+WHEEL_MODES = ("off", "degenerate", "always")
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+class SlamgymPgo(Frontend):
+    """Pose-graph SLAM over an odometry front-end (see the module docstring).
+
+    Odometry factor sigmas grow with the keyframe step: translation ``odom_sigma_t0`` +
+    ``odom_sigma_t_per_m`` x step (m), rotation ``odom_sigma_r0`` + ``odom_sigma_r_per_m`` x step
+    (rad). Loop factors: ``loop_sigma_t`` (m), ``loop_sigma_r`` (rad), Huber kernel.
+    """
+
+    name = "slamgym-pgo"
+
+    def __init__(
+        self,
+        odometry: str | Frontend = "kiss-icp",
+        keyframe_distance: float = 1.5,
+        keyframe_angle_deg: float = 15.0,
+        submap_scans: int = 5,
+        submap_voxel: float = 0.2,
+        submap_range: float = 30.0,
+        min_loop_path: float = 20.0,
+        search_radius: float = 3.0,
+        drift_rate: float = 0.01,
+        max_search_radius: float = 6.0,
+        max_sc_distance: float = 0.4,
+        max_sc_yaw_deg: float = 30.0,
+        max_loop_yaw_deg: float = 5.0,
+        yaw_drift_deg_per_m: float = 0.02,
+        confirm_translation: float = 0.15,
+        confirm_yaw_deg: float = 1.5,
+        confirm_window: int = 5,
+        odom_sigma_t0: float = 0.005,
+        odom_sigma_t_per_m: float = 0.01,
+        odom_sigma_r0: float = 0.001,
+        odom_sigma_r_per_m: float = 0.002,
+        loop_sigma_t: float = 0.05,
+        loop_sigma_r: float = 0.005,
+        wheel: str = "always",
+        degenerate_ratio: float = 0.15,
+        wheel_sigma_t0: float = 0.005,
+        wheel_sigma_t_per_m: float = 0.01,
+        wheel_sigma_yaw: float = 0.05,
+        checks: Checks | None = None,
+    ) -> None:
+        if isinstance(odometry, str):
+            from slamgym.evaluation.frontends import make_frontend
+
+            self.odometry_name = odometry
+            self.odometry = make_frontend(odometry)
+        elif isinstance(odometry, Frontend):
+            self.odometry_name = getattr(odometry, "name", type(odometry).__name__)
+            self.odometry = odometry
+        else:
+            raise TypeError(f"odometry = {odometry!r}; expected a front-end name or a Frontend")
+        for key, value in (
+            ("min_loop_path", min_loop_path),
+            ("search_radius", search_radius),
+            ("max_search_radius", max_search_radius),
+            ("loop_sigma_t", loop_sigma_t),
+            ("loop_sigma_r", loop_sigma_r),
+        ):
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"{key} = {value!r}; expected a positive number")
+        self.params = {
+            "keyframe_distance": float(keyframe_distance),
+            "keyframe_angle_deg": float(keyframe_angle_deg),
+            "submap_scans": int(submap_scans),
+            "submap_voxel": float(submap_voxel),
+            "submap_range": float(submap_range),
+            "min_loop_path": float(min_loop_path),
+            "search_radius": float(search_radius),
+            "drift_rate": float(drift_rate),
+            "max_search_radius": float(max_search_radius),
+            "max_sc_distance": float(max_sc_distance),
+            "max_sc_yaw_deg": float(max_sc_yaw_deg),
+            "max_loop_yaw_deg": float(max_loop_yaw_deg),
+            "yaw_drift_deg_per_m": float(yaw_drift_deg_per_m),
+            "confirm_translation": float(confirm_translation),
+            "confirm_yaw_deg": float(confirm_yaw_deg),
+            "confirm_window": int(confirm_window),
+            "odom_sigma_t0": float(odom_sigma_t0),
+            "odom_sigma_t_per_m": float(odom_sigma_t_per_m),
+            "odom_sigma_r0": float(odom_sigma_r0),
+            "odom_sigma_r_per_m": float(odom_sigma_r_per_m),
+            "loop_sigma_t": float(loop_sigma_t),
+            "loop_sigma_r": float(loop_sigma_r),
+            "wheel": str(wheel),
+            "degenerate_ratio": float(degenerate_ratio),
+            "wheel_sigma_t0": float(wheel_sigma_t0),
+            "wheel_sigma_t_per_m": float(wheel_sigma_t_per_m),
+            "wheel_sigma_yaw": float(wheel_sigma_yaw),
+        }
+        self.checks = checks or Checks()
+        self.policy = KeyframePolicy(keyframe_distance, math.radians(keyframe_angle_deg))
+        self.scan_context = ScanContext()
+        if wheel not in WHEEL_MODES:
+            raise ValueError(f"wheel = {wheel!r}; expected one of {', '.join(WHEEL_MODES)}")
+        self.wheel = None
+        if wheel != "off":
+            from slamgym.evaluation.frontends.wheel import WheelOdometry
+
+            self.wheel = WheelOdometry()
+        self.spec: FrontendSpec | None = None
+        self._pose = np.eye(4)
+        self.stats: dict[str, int] = {}
+
+    # --- the Frontend protocol -----------------------------------------------------------
+    def reset(self, spec: FrontendSpec) -> None:
+        self.spec = spec
+        self.odometry.reset(spec)
+        if self.wheel is not None:
+            self.wheel.reset(spec)
+        self._wheel_pose = np.eye(4)
+        self._T_bl = np.asarray(spec.extrinsics["lidar"], dtype=float)  # base_link<-lidar
+        p = self.params
+        self.buffer = SubmapBuffer(p["submap_scans"], p["submap_voxel"], p["submap_range"])
+        self.graph = PoseGraph()
+        self.database = ScanContextDatabase(self.scan_context)
+        self.keyframes: list[Keyframe] = []
+        self._clouds: list = []
+        self._prev_odom: np.ndarray | None = None
+        self._path = 0.0
+        self._pending: tuple | None = None  # (k, c, T_c_k, correction) awaiting a second
+        self._closures: list[tuple[int, int, np.ndarray]] = []  # (c, k, T_c_k) accepted
+        self._pose = np.eye(4)
+        self.stats = dict.fromkeys(
+            (
+                "keyframes",
+                "searched",
+                "appearance",
+                "icp",
+                "fitness",
+                "rmse",
+                "degenerate",
+                "odometry",
+                "held",
+                "accepted",
+                "wheel",
+            ),
+            0,
+        )
+
+    def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
+        if self.spec is None:
+            raise RuntimeError("SlamgymPgo.update() before reset(spec)")
+        odom = np.asarray(self.odometry.update(obs, time), dtype=float)
+        if self.wheel is not None:
+            self._wheel_pose = self.wheel.update(obs, time)
+        points, times, _ = self.spec.lidar_points(obs["lidar"])
+        if len(points) == 0:  # the reset observation has no revolution yet
+            self._prev_odom = odom
+            return self._output(odom)
+        prev = self._prev_odom if self._prev_odom is not None else odom
+        self._path += moved(prev, odom)[0]
+        base = points @ self._T_bl[:3, :3].T + self._T_bl[:3, 3]
+        fraction = np.clip(times / self.spec.lidar_period, 0.0, 1.0)
+        self.buffer.add(deskew(base, fraction, np.linalg.inv(prev) @ odom), odom)
+        self._prev_odom = odom
+        if not self.keyframes:
+            self._add_keyframe(odom, time)
+        elif self.policy.due(self.keyframes[-1].odom, odom) or (
+            self.wheel is not None
+            and self.policy.due(self.keyframes[-1].extra["wheel"], self._wheel_pose)
+        ):
+            self._add_keyframe(odom, time)
+            self._close_loops()
+        return self._output(odom)
+
+    def config(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "odometry": self.odometry_name,
+            "odometry_config": self.odometry.config(),
+            **self.params,
+            "checks": dict(self.checks.__dict__),
+            "scan_context": {
+                "num_rings": self.scan_context.num_rings,
+                "num_sectors": self.scan_context.num_sectors,
+                "max_radius": self.scan_context.max_radius,
+            },
+            "estimate": "latest keyframe's optimised pose @ odometry since it (causal)",
+        }
+
+    # --- results -------------------------------------------------------------------------
+    def loop_closures(self) -> list[tuple[float, float, np.ndarray]]:
+        """Accepted closures as (stamp_i, stamp_j, 4x4 base_link_i<-base_link_j)."""
+        return [
+            (self.keyframes[c].stamp, self.keyframes[k].stamp, T.copy())
+            for c, k, T in self._closures
+        ]
+
+    def keyframe_poses(self) -> tuple[np.ndarray, np.ndarray]:
+        """(stamps, optimised odom<-base_link poses) of every keyframe, as of now."""
+        return np.array([kf.stamp for kf in self.keyframes]), self.graph.poses()
+
+    # --- internals -----------------------------------------------------------------------
+    def _output(self, odom: np.ndarray) -> np.ndarray:
+        if self.keyframes:
+            kf = self.keyframes[-1]
+            self._pose = self.graph.pose(kf.id) @ np.linalg.inv(kf.odom) @ odom
+        else:
+            self._pose = odom
+        return self._pose.copy()
+
+    def _add_keyframe(self, odom: np.ndarray, time: float) -> None:
+        p = self.params
+        points = self.buffer.submap(odom)
+        k = len(self.keyframes)
+        pcd = cloud(points) if len(points) >= 10 else None
+        ratio, weak = weak_direction(np.asarray(pcd.normals)) if pcd is not None else (0.0, None)
+        if k == 0:
+            self.graph.add_first(odom)
+        else:
+            last = self.keyframes[-1]
+            step = moved(last.odom, odom)[0]
+            st = p["odom_sigma_t0"] + p["odom_sigma_t_per_m"] * step
+            sr = p["odom_sigma_r0"] + p["odom_sigma_r_per_m"] * step
+            info = np.diag([sr**-2] * 3 + [st**-2] * 3)
+            extra = []
+            w = min(1.0, ratio / p["degenerate_ratio"])
+            if w < 1.0 and weak is not None:
+                # scan matching can slide along ``weak``: trust it less there (down to 1 %)
+                info[3:, 3:] -= (1.0 - max(w, 0.01)) * st**-2 * np.outer(weak, weak)
+            if self.wheel is not None and (p["wheel"] == "always" or w < 1.0):
+                rel = np.linalg.inv(last.extra["wheel"]) @ self._wheel_pose
+                sw = p["wheel_sigma_t0"] + p["wheel_sigma_t_per_m"] * moved(np.eye(4), rel)[0]
+                sig = [1.0, 1.0, p["wheel_sigma_yaw"], sw, sw, 1.0]  # planar: no z/roll/pitch
+                extra.append((k - 1, rel, sig, True))
+                self.stats["wheel"] += 1
+            self.graph.add_next(np.linalg.inv(last.odom) @ odom, info, extra)
+        kf = Keyframe(k, float(time), odom.copy(), points, self._path)
+        kf.extra.update(wheel=self._wheel_pose.copy(), ratio=ratio)
+        self.keyframes.append(kf)
+        self._clouds.append(pcd)
+        self.database.add(k, self.scan_context.describe(points))
+        self.stats["keyframes"] += 1
+
+    def _close_loops(self) -> None:
+        p, s = self.params, self.stats
+        k = len(self.keyframes) - 1
+        kf, X_k = self.keyframes[k], self.graph.pose(k)
+        if self._clouds[k] is None:
+            return
+        allowed, bounds = set(), {}
+        for c, other in enumerate(self.keyframes[:k]):
+            travel = kf.path_m - other.path_m
+            if travel < p["min_loop_path"] or self._clouds[c] is None:
+                continue
+            bound = min(p["search_radius"] + p["drift_rate"] * travel, p["max_search_radius"])
+            if np.linalg.norm(self.graph.pose(c)[:2, 3] - X_k[:2, 3]) <= bound:
+                allowed.add(c)
+                yaw = p["max_loop_yaw_deg"] + p["yaw_drift_deg_per_m"] * travel
+                bounds[c] = (bound, math.radians(min(yaw, 3 * p["max_loop_yaw_deg"])))
+        if not allowed:
+            return
+        s["searched"] += 1
+        matches = self.database.search(self.database.descriptors[k], allowed, top_k=10)
+        for c, dist, sc_yaw in matches[:2]:
+            T_pred = np.linalg.inv(self.graph.pose(c)) @ X_k  # candidate<-query
+            if dist > p["max_sc_distance"] or abs(_wrap(sc_yaw - yaw_of(T_pred))) > math.radians(
+                p["max_sc_yaw_deg"]
+            ):
+                continue
+            s["appearance"] += 1
+            s["icp"] += 1
+            result = verify(self._clouds[k], self._clouds[c], T_pred, self.checks)
+            if not result.accepted:
+                s[result.reason] += 1
+                continue
+            if not agrees(result.T, T_pred, *bounds[c]):
+                s["odometry"] += 1
+                continue
+            self._consider(k, c, result.T, T_pred)
+            return
+
+    def _consider(self, k: int, c: int, T: np.ndarray, T_pred: np.ndarray) -> None:
+        """Accept at once if it agrees with the graph, else when a second one agrees with it."""
+        p = self.params
+        correction = np.linalg.inv(T_pred) @ T  # how the closure would move keyframe k
+        tol_t, tol_r = p["confirm_translation"], math.radians(p["confirm_yaw_deg"])
+        small = agrees(T, T_pred, tol_t, tol_r)
+        pending = self._pending
+        confirmed = (
+            pending is not None
+            and k - pending[0] <= p["confirm_window"]
+            and agrees(correction, pending[3], tol_t, tol_r)
+        )
+        if small or confirmed:
+            if confirmed and not small:
+                self._accept(pending[1], pending[0], pending[2])
+            self._accept(c, k, T)
+            self._pending = None
+        else:
+            self.stats["held"] += 1
+            self._pending = (k, c, T, correction)
+
+    def _accept(self, c: int, k: int, T_c_k: np.ndarray) -> None:
+        p = self.params
+        sigmas = [p["loop_sigma_r"]] * 3 + [p["loop_sigma_t"]] * 3
+        self.graph.add_loop(c, k, T_c_k, sigmas)
+        self._closures.append((c, k, np.array(T_c_k)))
+        self.stats["accepted"] += 1

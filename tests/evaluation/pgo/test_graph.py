@@ -1,0 +1,86 @@
+"""The GTSAM pose graph: a known chain is recovered, a loop removes drift, a wrong loop is
+down-weighted by the robust kernel."""
+
+import math
+
+import numpy as np
+import pytest
+
+from slamgym.evaluation.frontends.pgo.graph import GraphError, PoseGraph
+
+ODO = [0.01] * 3 + [0.05] * 3  # rot rad, trans m
+LOOP = [0.002] * 3 + [0.01] * 3
+
+
+def _circle(n=24, radius=5.0):
+    out = []
+    for k in range(n + 1):
+        a = 2 * math.pi * k / n
+        T = np.eye(4)
+        T[:2, :2] = [
+            [math.cos(a + math.pi / 2), -math.sin(a + math.pi / 2)],
+            [math.sin(a + math.pi / 2), math.cos(a + math.pi / 2)],
+        ]
+        T[:2, 3] = [radius * math.cos(a), radius * math.sin(a)]
+        out.append(T)
+    return np.array(out)
+
+
+def _yaw(a):
+    T = np.eye(4)
+    T[:2, :2] = [[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]]
+    return T
+
+
+def _chain(truth, bias=0.0):
+    g = PoseGraph()
+    g.add_first(truth[0])
+    for a, b in zip(truth[:-1], truth[1:]):
+        g.add_next(np.linalg.inv(a) @ b @ _yaw(bias), ODO)
+    return g
+
+
+def test_exact_chain_is_recovered():
+    truth = _circle()
+    g = _chain(truth)
+    np.testing.assert_allclose(g.poses(), truth, atol=1e-6)
+
+
+def test_loop_factor_removes_drift():
+    truth = _circle()
+    g = _chain(truth, bias=0.02)  # 0.5 rad of heading drift around the circle
+    before = np.linalg.norm(g.pose(24)[:3, 3] - truth[24][:3, 3])
+    g.add_loop(0, 24, np.linalg.inv(truth[0]) @ truth[24], LOOP)
+    after = np.linalg.norm(g.pose(24)[:3, 3] - truth[24][:3, 3])
+    mid = np.linalg.norm(g.pose(12)[:3, 3] - truth[12][:3, 3])
+    assert before > 2.0  # measured 2.2 m
+    assert after < 0.05 * before
+    assert mid < 0.5 * before  # the whole loop is straightened, not just its end
+
+
+def test_one_wrong_loop_among_right_ones_is_down_weighted():
+    truth = _circle()
+    wrong = np.linalg.inv(truth[0]) @ truth[20]
+    wrong[:3, 3] += [3.0, 0.0, 0.0]
+    errors = {}
+    for robust in (True, False):
+        g = _chain(truth, bias=0.02)
+        for i, j in ((0, 24), (1, 23), (2, 22)):
+            g.add_loop(i, j, np.linalg.inv(truth[i]) @ truth[j], LOOP)
+        g.huber_k = 1.345 if robust else 1e9  # an effectively quadratic kernel
+        g.add_loop(0, 20, wrong, LOOP)
+        errors[robust] = np.linalg.norm(g.pose(20)[:3, 3] - truth[20][:3, 3])
+    assert errors[True] < 0.5 * errors[False]
+
+
+def test_bad_calls_are_named():
+    g = PoseGraph()
+    with pytest.raises(GraphError, match="before add_first"):
+        g.add_next(np.eye(4), ODO)
+    g.add_first(np.eye(4))
+    with pytest.raises(GraphError, match="add_first"):
+        g.add_first(np.eye(4))
+    with pytest.raises(GraphError, match="sigmas"):
+        g.add_next(np.eye(4), [0.1] * 5)
+    with pytest.raises(GraphError, match="keyframe 7"):
+        g.add_loop(0, 7, np.eye(4), LOOP)

@@ -1,0 +1,72 @@
+"""Keyframes: deskewing a scan taken while moving, submaps in the keyframe frame, the keyframe
+policy and the horizontal-constraint measure."""
+
+import math
+
+import numpy as np
+import pytest
+
+from slamgym.evaluation.frontends.pgo.keyframes import (
+    KeyframeError,
+    KeyframePolicy,
+    SubmapBuffer,
+    deskew,
+    moved,
+    weak_direction,
+)
+from slamgym.evaluation.frontends.pgo.verification import cloud
+
+
+def _pose(x, y, yaw):
+    T = np.eye(4)
+    T[:2, :2] = [[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]]
+    T[:2, 3] = [x, y]
+    return T
+
+
+def test_deskew_undoes_motion_during_the_scan():
+    rng = np.random.default_rng(0)
+    world = rng.uniform(-10, 10, (2000, 3))
+    s = np.linspace(0.0, 1.0, len(world))  # firing fraction through the scan
+    v, w = np.array([0.1, 0.02, 0.0]), 0.08  # m and rad over the whole scan
+    # base_link at fraction s (constant velocity), the end pose = identity
+    poses = [_pose(*(-(1 - f) * v[:2]), -(1 - f) * w) for f in s]
+    seen = np.array([(np.linalg.inv(T) @ np.r_[p, 1.0])[:3] for T, p in zip(poses, world)])
+    motion = np.linalg.inv(poses[0]) @ np.eye(4)  # start<-end
+    fixed = deskew(seen, s, motion)
+    assert np.abs(fixed - world).max() < 5e-3  # first order in the 0.08 rad turn
+    assert np.abs(seen - world).max() > 0.5  # without it, points 10 m out are off by ~0.8 m
+
+
+def test_submap_is_in_the_keyframe_frame():
+    buf = SubmapBuffer(scans=3, voxel=0.05)
+    point = np.array([[5.0, 1.0, 0.5]])  # one fixed world point seen from three poses
+    for T in (_pose(0, 0, 0), _pose(1, 0, 0.1), _pose(2, 0.5, 0.2)):
+        buf.add((np.linalg.inv(T) @ np.r_[point[0], 1.0])[None, :3], T)
+    key = _pose(2, 0.5, 0.2)
+    sub = buf.submap(key)
+    expected = (np.linalg.inv(key) @ np.r_[point[0], 1.0])[:3]
+    assert len(sub) == 1 and np.allclose(sub[0], expected, atol=0.05)
+    assert len(buf) == 3
+
+
+def test_policy_and_moved():
+    policy = KeyframePolicy(distance=1.5, angle=math.radians(15))
+    assert not policy.due(np.eye(4), _pose(1.0, 0.0, 0.1))
+    assert policy.due(np.eye(4), _pose(1.6, 0.0, 0.0))
+    assert policy.due(np.eye(4), _pose(0.0, 0.0, math.radians(16)))
+    d, a = moved(_pose(1, 1, 0.2), _pose(1, 4, 0.5))
+    assert math.isclose(d, 3.0) and math.isclose(a, 0.3)
+    with pytest.raises(KeyframeError, match="distance"):
+        KeyframePolicy(distance=0.0)
+
+
+def test_weak_direction_of_a_corridor_and_a_room(world):
+    corridor = (np.array([-60.0, -1.7, -0.1]), np.array([60.0, 1.7, 2.8]))
+    yaw = 0.5  # the corridor runs along world x; base_link is turned by 0.5 rad
+    pts = world.scan_points_base(world.pose2d(0.0, 0.0, yaw), room=corridor, obstacles=[])
+    ratio, weak = weak_direction(np.asarray(cloud(pts).normals))
+    assert ratio < 0.02
+    assert abs(abs(weak @ [math.cos(-yaw), math.sin(-yaw), 0.0]) - 1.0) < 0.01  # the axis
+    room = world.scan_points_base(world.pose2d(0.0, 0.0, yaw))
+    assert weak_direction(np.asarray(cloud(room).normals))[0] > 0.2

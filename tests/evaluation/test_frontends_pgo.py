@@ -1,0 +1,77 @@
+"""slamgym-pgo through the registry and on a short real episode (the planted loop and
+look-alike tests are in tests/evaluation/pgo/); the wrapper's closure judging."""
+
+import json
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from slamgym.agents import RouteFollower
+from slamgym.evaluation import SlamEvaluation
+from slamgym.evaluation.frontends import FrontendSpec, make_frontend
+from slamgym.evaluation.wrappers import judge_closures
+
+
+def test_registry_config_and_bad_arguments():
+    fe = make_frontend("slamgym-pgo")
+    cfg = json.loads(json.dumps(fe.config()))
+    assert cfg["name"] == "slamgym-pgo" and cfg["odometry"] == "kiss-icp"
+    assert cfg["odometry_config"]["name"] == "kiss-icp"
+    assert cfg["wheel"] == "always" and cfg["keyframe_distance"] == 1.5
+    assert make_frontend("slamgym-pgo", odometry="wheel").config()["odometry"] == "wheel"
+    with pytest.raises(ValueError, match="unknown front-end 'nope'"):
+        make_frontend("slamgym-pgo", odometry="nope")
+    with pytest.raises(ValueError, match="wheel = 'sometimes'"):
+        make_frontend("slamgym-pgo", wheel="sometimes")
+    with pytest.raises(ValueError, match="search_radius"):
+        make_frontend("slamgym-pgo", search_radius=0.0)
+    with pytest.raises(RuntimeError, match="before reset"):
+        fe.update({"lidar": np.zeros((16, 1800), np.float32)}, 0.0)
+
+
+def _pose(x, y, yaw):
+    T = np.eye(4)
+    T[:2, :2] = [[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]]
+    T[:2, 3] = [x, y]
+    return T
+
+
+def test_judge_closures_against_ground_truth():
+    stamps = np.array([0.1, 0.2, 0.3])
+    gt = np.array([_pose(0, 0, 0), _pose(5, 0, 0.5), _pose(0.2, 0.1, 0.02)])
+    true = np.linalg.inv(gt[0]) @ gt[2]
+    off_m = true @ _pose(0.6, 0.0, 0.0)
+    off_deg = true @ _pose(0.0, 0.0, math.radians(6.0))
+    near = true @ _pose(0.3, 0.2, math.radians(3.0))
+    closures = [(0.1, 0.3, T) for T in (true, off_m, off_deg, near)]
+    assert judge_closures(stamps, gt, closures) == [False, True, True, False]
+    with pytest.raises(ValueError, match="0.25"):
+        judge_closures(stamps, gt, [(0.25, 0.3, true)])
+
+
+def test_static_episode_scores_closures():
+    """Static-v0, the first 15 s (~9 m): runs in the wrapper, output first equals its odometry's,
+    the record carries the closure counts."""
+    env = gym.make("slamgym/Static-v0", laps=0.1, max_episode_steps=150)
+    fes = {
+        "slamgym-pgo": make_frontend("slamgym-pgo", wheel="off"),
+        "kiss-icp": make_frontend("kiss-icp"),
+    }
+    env = SlamEvaluation(env, fes)
+    obs, info = env.reset(seed=0)
+    driver = RouteFollower(env.unwrapped)
+    done = False
+    while not done:
+        obs, _, term, trunc, info = env.step(driver.act(obs, info))
+        done = term or trunc
+    record = info["slam"]["slamgym-pgo"]
+    assert record["loop_closures"] == 0 and record["false_closures"] == 0  # no loop yet
+    assert info["slam"]["kiss-icp"]["loop_closures"] is None
+    _, est = env.trajectories()
+    # the same kiss-icp inside: with no closure the graph reproduces it
+    np.testing.assert_allclose(est["slamgym-pgo"].poses, est["kiss-icp"].poses, atol=1e-6)
+    assert fes["slamgym-pgo"].stats["keyframes"] >= 4  # every 1.5 m
+    assert record["ate_m"] < 0.5
+    assert isinstance(FrontendSpec.from_env(env), FrontendSpec)
