@@ -50,6 +50,14 @@ from slamgym.evaluation.frontends.vineslam_pf.semiplanes import SemiplaneMap, fi
 from slamgym.evaluation.frontends.vineslam_pf.voxel_map import FeatureVoxelMap
 
 PRIORS = ("wheel", "lidar", "lidar-inertial")
+# The wheel prior is planar: it says nothing of z, roll and pitch, so the filter explores them
+# only as far as the floor and ramps need (30 % of the in-plane noise; measured on a Static
+# stretch: full-scale off-plane noise let pitch wander 1-2 deg). The LiDAR priors are 6-DoF.
+DEFAULT_NOISE = {
+    "wheel": MotionNoise(off_plane_scale=0.3),
+    "lidar": MotionNoise(),
+    "lidar-inertial": MotionNoise(),
+}
 
 
 def make_prior(name: str) -> Frontend:
@@ -73,7 +81,8 @@ class VineSlam(Frontend):
         prior: odometry front-end for the prediction step (``wheel``, ``lidar``,
             ``lidar-inertial``; must be registered).
         particles: particle count N.
-        noise: motion noise (:class:`~.vineslam_pf.motion.MotionNoise`); default per prior.
+        noise: motion noise (:class:`~.vineslam_pf.motion.MotionNoise`); default per prior
+            (``DEFAULT_NOISE``).
         sigma_point: std (m) of the feature-to-map distance; ``n_eff_corners`` /
             ``n_eff_planars``: how many independent measurements a scan's features count as.
         sigma_angle (rad) / sigma_plane (m): semiplane normal and plane-distance std.
@@ -125,7 +134,7 @@ class VineSlam(Frontend):
                 raise ValueError(f"{key} must be > 0, got {value!r}")
         self.prior_name = prior
         self.n = particles
-        self.noise = noise if noise is not None else MotionNoise()
+        self.noise = noise if noise is not None else DEFAULT_NOISE[prior]
         self.sigma_point, self.n_eff = float(sigma_point), (n_eff_corners, n_eff_planars)
         self.sigma_angle, self.sigma_plane = float(sigma_angle), float(sigma_plane)
         self.resample_ess, self.estimate = float(resample_ess), estimate
@@ -193,8 +202,10 @@ class VineSlam(Frontend):
         Rb, tb = self._T_bl[:3, :3], self._T_bl[:3, 3]
         corners, planars = corners @ Rb.T + tb, planars @ Rb.T + tb
         t0 = self._tick("features", t0)
-        near = points[np.linalg.norm(points, axis=1) < self.plane_range] @ Rb.T + tb
-        planes = fit_semiplanes(near[voxel_first(near, self.plane_voxel)], self.rng)
+        close = np.linalg.norm(points, axis=1) < self.plane_range
+        near, near_rings = points[close] @ Rb.T + tb, rings[close]
+        keep = voxel_first(near, self.plane_voxel)
+        planes = fit_semiplanes(near[keep], self.rng, rings=near_rings[keep])
         t0 = self._tick("semiplanes", t0)
         # 4. predict
         propagate(self.particles, delta, self.noise, self.rng)

@@ -91,11 +91,17 @@ def fit_semiplanes(
     min_inliers: int = 80,
     iterations: int = 120,
     score_points: int = 600,
+    rings: np.ndarray | None = None,
+    min_rings: int = 3,
 ) -> list[Semiplane]:
     """Semiplanes of a cloud (M,3), largest first. ``threshold`` (m) inlier distance,
     ``min_inliers`` the smallest plane kept, ``iterations`` RANSAC hypotheses per plane (drawn
     with ``rng``, scored all at once on a random subset of ``score_points`` of the points;
-    the winner's inliers are then taken from all of them)."""
+    the winner's inliers are then taken from all of them). With ``rings`` (M,) the LiDAR ring
+    of each point, a plane whose inliers come from fewer than ``min_rings`` rings (each with
+    at least 5 % of them) is dropped with its inliers: the near-horizontal rings sweep cones
+    that stay within the threshold of a horizontal plane at the sensor's height for metres,
+    a plane that moves with the sensor instead of a surface."""
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[1] != 3:
         raise SemiplaneError(f"points must be (M,3), got {points.shape}")
@@ -104,8 +110,11 @@ def fit_semiplanes(
             f"need threshold > 0, min_inliers >= 3, iterations >= 1, max_planes >= 1; got "
             f"{threshold}, {min_inliers}, {iterations}, {max_planes}"
         )
+    if rings is not None and np.shape(rings) != (len(points),):
+        raise SemiplaneError(f"rings must have shape ({len(points)},), got {np.shape(rings)}")
     out: list[Semiplane] = []
     rest = points
+    rest_rings = None if rings is None else np.asarray(rings)
     while len(out) < max_planes and len(rest) >= min_inliers:
         tri = rest[rng.integers(0, len(rest), (iterations, 3))]
         n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
@@ -126,12 +135,18 @@ def fit_semiplanes(
         if inl.sum() < min_inliers:
             break
         normal, offset = _refine(rest[inl])
-        hull = _hull_in_plane(rest[inl], normal, offset)
+        surface = True
+        if rest_rings is not None:
+            share = np.bincount(rest_rings[inl]) / inl.sum()
+            surface = int((share >= 0.05).sum()) >= min_rings
+        hull = _hull_in_plane(rest[inl], normal, offset) if surface else None
         if hull is not None:
             c = rest[inl].mean(0)
             c = c - (normal @ c - offset) * normal
             out.append(Semiplane(normal, offset, c, hull, int(inl.sum())))
         rest = rest[~inl]
+        if rest_rings is not None:
+            rest_rings = rest_rings[~inl]
     return out
 
 

@@ -59,3 +59,14 @@ def test_overlap_and_merge():
 def test_bad_input():
     with pytest.raises(SemiplaneError, match="points"):
         fit_semiplanes(np.zeros((10, 2)), np.random.default_rng(0))
+
+
+def test_planes_from_fewer_than_three_rings_are_dropped():
+    rng = np.random.default_rng(2)
+    floor = _patch(rng, 0.0, 6.0, -2.0, 2.0, n=1200)
+    many = rng.integers(0, 6, len(floor))  # a surface: six rings cross it
+    two = rng.integers(7, 9, len(floor))  # one sensor-height band of rings 7 and 8
+    assert len(fit_semiplanes(floor, rng, max_planes=1, rings=many)) == 1
+    assert fit_semiplanes(floor, rng, max_planes=1, rings=two) == []
+    with pytest.raises(SemiplaneError, match="rings"):
+        fit_semiplanes(floor, rng, rings=two[:10])
