@@ -13,6 +13,9 @@ Per scan (``update``), with the stage modules of ``slamgym.evaluation.frontends.
    ``rounds`` alternations, each re-associating and re-deskewing with the current estimate
    (LOAM's ``TransformToStart`` inside the iterations);
 5. ``deskew``: each point to the end of its revolution with T at constant rate (``deskew``);
+   With fewer than ``MIN_MATCHES`` floor matches (no level floor in view, e.g. while pitching
+   onto a ramp) the motion's roll, pitch and z are taken as zero (``lidar-inertial``: the
+   gyro's roll and pitch);
 6. ``integration``: the chained pose, reported for base_link. The first scan only becomes the
    reference (the robot starts at rest); the estimate refers to the end of each revolution,
    which is the observation's ``time``.
@@ -40,6 +43,8 @@ from slamgym.evaluation.frontends.loam.ground import extract_ground
 from slamgym.evaluation.frontends.loam.integration import PoseIntegrator
 from slamgym.evaluation.frontends.loam.projection import RangeImage, project
 from slamgym.evaluation.frontends.loam.segmentation import segment
+
+MIN_MATCHES = 10  # fewer plane matches than this: roll, pitch, z are not estimated
 
 # (xyz (N, 3), fraction (N,), T) -> xyz in the end-of-revolution frame
 Deskew = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
@@ -130,6 +135,7 @@ class LidarOdometry(Frontend):
         self._prev: tuple[RingCloud, RingCloud] | None = None
         self._motion = np.eye(4)  # last S(k-1) <- S(k)
         self.last_features: Features | None = None
+        self.last_matches = (0, 0)  # (plane, edge) matches of the last registration
 
     def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
         if self._integrator is None:
@@ -194,6 +200,10 @@ class LidarOdometry(Frontend):
             return self._motion.copy(), constant_motion
         return self._motion.copy(), lambda xyz, fraction, T: xyz
 
+    def _level_fallback(self, guess: np.ndarray) -> np.ndarray:
+        """(roll, pitch, z) of the motion when the floor gives no constraint: none."""
+        return np.zeros(3)
+
     @staticmethod
     def _points(image: RangeImage, idx: tuple[np.ndarray, np.ndarray]):
         rows, cols = idx
@@ -232,6 +242,14 @@ class LidarOdometry(Frontend):
             T = opt.to_matrix(x)
             m = match_planes(planes, _transform(T, fp), p["max_match_m"])
             x = opt.solve_planes(x, fp[m.index], m.normal, m.d, **kw)
+            T = opt.to_matrix(x)
+            e = match_edges(edges, _transform(T, sp), p["max_match_m"], up=up)
+            x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)
+        self.last_matches = (len(m.index), len(e.index))
+        if len(m.index) < MIN_MATCHES:
+            # no level floor in view (the robot pitching onto a ramp): the constant-velocity
+            # guess would keep turning roll and pitch at the last rate, without bound
+            x[[opt.ROLL, opt.PITCH, opt.TZ]] = self._level_fallback(guess)
             T = opt.to_matrix(x)
             e = match_edges(edges, _transform(T, sp), p["max_match_m"], up=up)
             x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)

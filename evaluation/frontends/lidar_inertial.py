@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from slamgym.evaluation.frontends.lidar import Deskew, LidarOdometry
+from slamgym.evaluation.frontends.loam import optimization as opt
 from slamgym.evaluation.frontends.loam.deskew import ImuRotation
 
 
@@ -48,6 +49,10 @@ class LidarInertialOdometry(LidarOdometry):
             return rot.to_end(xyz, fraction, T[:3, 3])
 
         return guess, deskew
+
+    def _level_fallback(self, guess: np.ndarray) -> np.ndarray:
+        roll, pitch = opt.from_matrix(guess)[[opt.ROLL, opt.PITCH]]
+        return np.array([roll, pitch, 0.0])  # the gyro's, in the order ROLL, PITCH, TZ
 
     def config(self) -> dict[str, Any]:
         out = super().config()

@@ -151,3 +151,23 @@ def test_static_15s_close_but_not_exact(static_run, name):
     # rotation error (all axes) 0.63 deg; 2 cm range noise is on
     assert 0.005 < error < 0.03 * distance
     assert heading < 1.0
+
+
+@pytest.mark.parametrize(("name", "expected_deg"), [("lidar", 1.0), ("lidar-inertial", 2.0)])
+def test_no_floor_in_view_holds_roll_and_pitch(name, expected_deg):
+    """Scan 2 is pitched 1 deg, scan 3 another 1 deg but sees no floor: ``lidar`` holds the
+    pitch (it does not extrapolate the last rate), ``lidar-inertial`` takes the gyro's."""
+    rng = np.random.default_rng(7)
+    fe = make_frontend(name)
+    fe.reset(room.SPEC)
+    rate = math.radians(1.0) / 0.1  # rad/s about y, during scan 3 only
+    imu = np.zeros((20, 10), np.float32)
+    for k, pitch in enumerate((0.0, 1.0, 2.0)):
+        ranges = room.scan(room.pose(pitch=math.radians(pitch)), noise=0.02, rng=rng)[0]
+        if k == 2:
+            ranges[:8] = 0.0  # the lower rings return nothing: no floor
+            imu[:, 1] = rate
+        est = fe.update({"lidar": ranges, "imu": imu}, 0.1 * (k + 1))
+    assert fe.last_matches[0] < 10
+    pitch = -math.degrees(math.asin(est[2, 0]))
+    assert pitch == pytest.approx(expected_deg, abs=0.1)

@@ -135,14 +135,20 @@ def match_edges(
     return EdgeMatches(idx[ok][line], c[line], u[line])
 
 
-def match_planes(planes: RingCloud, q: np.ndarray, max_dist: float = 1.0) -> PlaneMatches:
+def match_planes(
+    planes: RingCloud, q: np.ndarray, max_dist: float = 1.0, min_level: float = 0.985
+) -> PlaneMatches:
     """Plane matches for the query points ``q`` (N, 3), in the previous scan's frame.
 
     The plane is fitted (least principal axis) to the ``k`` nearest floor points of j's ring
     and the ``k`` nearest of the closer neighbouring ring, ``k`` = 5: points on two rings,
     so the fit has a baseline across the rings and is not left to the range noise between
     points a centimetre apart on one ring. Fits that are not flat (least spread > 1/25 of the
-    middle one) are dropped.
+    middle one) are dropped, and so are planes whose normal is more than acos(``min_level``)
+    (default 10 deg, the ground test's slope) off the scan frame's z: the step these feed
+    solves roll, pitch and z only, and a tilted plane (a ramp seen from the side, whose level
+    lines pass the ground test) would turn an error in x into a false pitch. On Ramp30 that
+    happened at the ramp's foot and the estimate never recovered.
     """
     k = 5
     empty = PlaneMatches(np.zeros(0, int), np.zeros((0, 3)), np.zeros(0))
@@ -171,6 +177,6 @@ def match_planes(planes: RingCloud, q: np.ndarray, max_dist: float = 1.0) -> Pla
     c, evals, evecs = _fit(
         np.concatenate([p1, p2], axis=1)[ok], np.concatenate([w1, w2], axis=1)[ok]
     )
-    flat = evals[:, 0] < evals[:, 1] / 25.0
+    flat = (evals[:, 0] < evals[:, 1] / 25.0) & (np.abs(evecs[:, 2, 0]) >= min_level)
     n = evecs[flat, :, 0]
     return PlaneMatches(idx[ok][flat], n, -np.einsum("ij,ij->i", n, c[flat]))
