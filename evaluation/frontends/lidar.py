@@ -76,8 +76,15 @@ class LidarOdometry(Frontend):
     * re-deskewing with the estimate inside the iterations (LOAM) made roll and z oscillate
       and diverge (z off by 14 m after 46 m); deskewing once with the guess is stable.
 
-    What is left: forward motion ~1 % short on straights, and a pitch bias of a few mdeg per
-    scan in turns that shows as z drift (0.17 m over the 46 m).
+    * on a recorded Ramp30 drive (450 scans, the robot climbs the 30 deg ramp to z = 0.4 m and
+      slides back), the roll/pitch/z step found no level floor for ~70 scans while pitching
+      onto the ramp; extrapolating the last pitch rate then turned the estimate through
+      -70 deg (end error 3.6 m, 80 deg of yaw). Holding roll and pitch when the floor gives
+      fewer than ``MIN_MATCHES`` matches, and using only level planes: 0.89 m, 3.8 deg.
+
+    What is left: forward motion ~1 % short on straights, a pitch bias of a few mdeg per scan
+    in turns that shows as z drift (0.17 m over the 46 m), and no roll/pitch estimate while
+    no level floor is in view (the ramp transitions; ``lidar-inertial`` has the gyro there).
     """
 
     name = "lidar"
