@@ -30,6 +30,7 @@ class EpisodeResult:
     steps: int
     path_length_m: float
     start_goal_distance_m: float  # straight line from start to goal
+    shortest_m: float  # lower bound of the path needed: straight line to the goal's tolerance
     final_goal_distance_m: float
     collision_with: str | None
 
@@ -43,7 +44,7 @@ class PolicyScore:
     collision_rate: float
     timeout_rate: float
     mean_path_length_m: float  # over successful episodes (NaN if none)
-    spl: float  # success weighted by straight-line / driven length (Anderson et al. 2018)
+    spl: float  # success weighted by shortest / driven length (Anderson et al. 2018)
     mean_steps: float
     wall_seconds: float
 
@@ -95,6 +96,7 @@ def run_episodes(agent, env, episodes: int, seed: int = 0) -> list[EpisodeResult
     """Run ``episodes`` episodes of ``agent`` on ``env`` (reset seeds ``seed``, ``seed + 1``...)."""
     if not (isinstance(episodes, int) and episodes >= 1):
         raise PolicyEvalError(f"episodes = {episodes!r}; expected an integer >= 1")
+    tolerance = float(getattr(env.unwrapped, "goal_tolerance", 0.0))
     out = []
     for i in range(episodes):
         obs, info = env.reset(seed=seed + i)
@@ -115,6 +117,7 @@ def run_episodes(agent, env, episodes: int, seed: int = 0) -> list[EpisodeResult
                 steps=steps,
                 path_length_m=float(info["path_length_m"]),
                 start_goal_distance_m=start,
+                shortest_m=max(start - tolerance, 0.0),
                 final_goal_distance_m=float(info["goal_distance_m"]),
                 collision_with=info["collision_with"],
             )
@@ -125,7 +128,9 @@ def run_episodes(agent, env, episodes: int, seed: int = 0) -> list[EpisodeResult
 def score(agent_name: str, env_id: str, results: list[EpisodeResult], wall: float) -> PolicyScore:
     n = len(results)
     ok = [r for r in results if r.success]
-    spl = sum(r.start_goal_distance_m / max(r.path_length_m, r.start_goal_distance_m) for r in ok)
+    # SPL with the straight line to the goal's tolerance circle standing in for the shortest
+    # path, which obstacles can only lengthen: a lower bound of the true SPL
+    spl = sum(r.shortest_m / max(r.path_length_m, r.shortest_m, 1e-9) for r in ok)
     return PolicyScore(
         agent=agent_name,
         env_id=env_id,

@@ -91,9 +91,10 @@ class NavigateEnv(gym.Env):
     ``collision``, ``collision_with`` (geom name or None), ``path_length_m`` (ground-truth
     metres driven this episode), ``pose_estimate`` (4×4 world<-base_link the observation used).
 
-    **Speed** (``benchmarks/bench_navigate.py``, one core): the 20 physics substeps cost
-    ~0.3 ms per step and the 4 × 360 = 1,440-ray Embree cast ~0.2 ms; the other terms
-    (contacts, transforms, observation) are small. 1,440 rays are 1/20 of the full scan; the
+    **Speed** (``benchmarks/bench_navigate.py``; idle core): the 20 physics substeps cost
+    ~0.3 ms per step and the 4 × 360 = 1,440-ray Embree cast ~0.2 ms (0.25 ms with its
+    reduction); contacts, transforms and the observation ~0.1 ms; 6-7x cheaper than a SlamEnv
+    step in the same run. 1,440 rays are 1/20 of the full scan; the
     physics is not reduced (fewer substeps or a longer timestep would change the robot's
     dynamics, which SlamEnv's 5 ms step was validated with). The scan is cast at the step's end
     pose (no motion distortion, unlike SlamEnv's spinning scan). In Dynamic the pedestrians are

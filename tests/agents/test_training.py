@@ -70,7 +70,7 @@ def test_scripted_baseline_beats_random_on_the_same_episodes():
     assert s.success_rate >= 0.5 and r.success_rate <= 0.25
     ok = [e for e in scripted if e.success]
     assert all(e.path_length_m >= e.start_goal_distance_m - 0.6 for e in ok)  # tolerance 0.5 m
-    assert 0 < s.spl <= s.success_rate
+    assert 0 < s.spl < s.success_rate  # nobody drives the straight line exactly
     assert math.isnan(r.mean_path_length_m) or r.success_rate > 0
 
 
