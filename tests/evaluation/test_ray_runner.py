@@ -57,4 +57,8 @@ def test_task_errors_are_reported(local_ray):
 
     with pytest.raises(RayRunnerError, match="bad job 3"):
         run_on_ray(fails, [(3,)])
-    assert run_on_ray(pow, [(2, 3), (3, 2)]) == [8, 9]
+
+    def power(a, b):
+        return a**b
+
+    assert run_on_ray(power, [(2, 3), (3, 2)]) == [8, 9]  # in the jobs' order
