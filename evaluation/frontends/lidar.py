@@ -7,15 +7,16 @@ Per scan (``update``), with the stage modules of ``slamgym.evaluation.frontends.
 2. ``ground`` and ``segmentation``: floor points of the lower rings; connected clusters of the
    rest, small ones dropped;
 3. ``features``: sharp / less-sharp edges and flat / less-flat floor points per ring region;
-4. ``association`` + ``optimization``: the motion T = S(k-1) <- S(k) between the ends of two
-   consecutive revolutions; floor points against the previous floor (plane residuals: roll,
-   pitch, z), then sharp points against the previous edges (line residuals: x, y, yaw), in
-   ``rounds`` alternations, each re-associating and re-deskewing with the current estimate
-   (LOAM's ``TransformToStart`` inside the iterations);
-5. ``deskew``: each point to the end of its revolution with T at constant rate (``deskew``);
-   With fewer than ``MIN_MATCHES`` floor matches (no level floor in view, e.g. while pitching
+4. ``deskew``: the sharp and flat points to the end of their revolution, once, with the
+   initial guess of T at constant rate (``deskew``; ``lidar-inertial``: the gyro's rotation);
+5. ``association`` + ``optimization``: the motion T = S(k-1) <- S(k) between the ends of two
+   consecutive revolutions; flat floor points against the previous floor (plane residuals:
+   roll, pitch, z), then sharp points against the previous edges (line residuals: x, y,
+   yaw), in ``rounds`` alternations, each re-associating with the current estimate. With
+   fewer than ``MIN_MATCHES`` floor matches (no level floor in view, e.g. while pitching
    onto a ramp) the motion's roll, pitch and z are taken as zero (``lidar-inertial``: the
-   gyro's roll and pitch);
+   gyro's roll and pitch). This scan's edge and floor maps, for the next scan, are deskewed
+   with the final T;
 6. ``integration``: the chained pose, reported for base_link. The first scan only becomes the
    reference (the robot starts at rest); the estimate refers to the end of each revolution,
    which is the observation's ``time``.
