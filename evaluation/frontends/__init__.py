@@ -65,7 +65,7 @@ FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "lidar-inertial": _lidar_inertial,
     "kiss-slam": _kiss_slam,
     "slamgym-pgo": _slamgym_pgo,
-    "vineslam": _vineslam("wheel"),  # the best prior as measured (see vineslam.py)
+    "vineslam": _vineslam("lidar"),  # the best prior as measured (README: VineSLAM)
     "vineslam-wheel": _vineslam("wheel"),
     "vineslam-lidar": _vineslam("lidar"),
     "vineslam-lidar-inertial": _vineslam("lidar-inertial"),

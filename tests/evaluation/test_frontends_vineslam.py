@@ -13,7 +13,7 @@ from slamgym.evaluation.trajectory import Trajectory
 
 def test_registry_names_and_priors():
     for name, prior in (
-        ("vineslam", "wheel"),
+        ("vineslam", "lidar"),
         ("vineslam-wheel", "wheel"),
         ("vineslam-lidar", "lidar"),
         ("vineslam-lidar-inertial", "lidar-inertial"),

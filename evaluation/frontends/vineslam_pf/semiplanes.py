@@ -2,7 +2,9 @@
 
 A semiplane (VineSLAM, Aguiar et al.) is a plane ``n . x = d`` (unit normal ``n``, offset
 ``d`` in metres) with a centroid and a convex boundary, here the convex hull of its inliers
-projected into the plane (``scipy.spatial.ConvexHull``), stored as 3-D vertices in order. In a
+projected into the plane (``scipy.spatial.ConvexHull`` of their extreme points along 64
+directions, which are hull vertices: exact for polygons with up to 64 corners, within 0.2 % of
+the area for a disc), stored as 3-D vertices in order. In a
 hall they are the floor, the walls, the ceiling, ramps and the sides of large machines.
 
 * :func:`fit_semiplanes`: sequential RANSAC on a scan (largest plane first, its inliers
