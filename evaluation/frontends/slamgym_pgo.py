@@ -22,6 +22,17 @@ Loop closure, at each new keyframe k (:mod:`.pgo`):
    ``confirm_window`` keyframes, implies the same correction; both then enter the graph.
    Closures that agree with the current graph to that tolerance enter at once.
 
+Wheel factors (``wheel``): ``"always"`` adds the encoders' planar relative pose between
+consecutive keyframes (translation ``wheel_sigma_t0`` + ``wheel_sigma_t_per_m`` x step, yaw
+``wheel_sigma_yaw``, no z/roll/pitch; Huber-robust, so slip is down-weighted), ``"degenerate"``
+only where the submap's walls leave a horizontal direction unconstrained (ratio below
+``degenerate_ratio``, where the LiDAR factor's information along it is also reduced), ``"off"``
+never. Keyframes are also made on the wheels' motion. The Huber kernel that tames slip also
+down-weights the wheels where the LiDAR odometry is the one that is wrong: KISS-ICP stalls for
+its first ~5 s at the SymmetricCorridor start (1.6 m reported for 4.3 m driven), and that is
+only partly corrected. Measured on one recorded SymmetricCorridor lap (kiss-icp ATE 0.356 m):
+``off`` 0.356, ``always`` 0.334, ``always`` with wheel sigmas 0.002 + 0.002/m 0.302 m.
+
 Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
 Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
 """
