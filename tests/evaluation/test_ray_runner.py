@@ -4,12 +4,11 @@ import json
 
 import numpy as np
 import pytest
+import ray  # the optional extra "ray"; the dev extra (and so CI) installs it
 
 from slamgym.evaluation.bench import BenchConfig, run_bench
 from slamgym.evaluation.ray_runner import run_on_ray
 from slamgym.evaluation.trajectory import read_tum
-
-ray = pytest.importorskip("ray")  # the 'ray' extra; the dev extra installs it
 
 GRID = {"scenarios": ("Static", "SymmetricCorridor"), "frontends": ("wheel",), "laps": 0.01}
 SEEDS = (0, 1)
