@@ -82,26 +82,32 @@ def run_scenario(scenario: str, frontends: tuple[str, ...], laps: float, seed: i
         if advanced > 0:
             bar.update(advanced)
     bar.close()
-    records = []
-    for delta in DELTAS:
-        for name, score in env.score(delta).items():
-            records.append(
-                {"scenario": spec.name, "frontend": name, "seed": seed, "delta_m": delta, **score}
-            )
+    result = episode_result(env, spec.name, seed, fes, info, wall)
+    result["laps_completed"] = float(info["laps_completed"])
+    env.close()
+    return result
+
+
+def episode_result(env, scenario: str, seed: int, frontends: dict, info: dict, wall: float):
+    """The picklable result of one finished ``SlamEvaluation`` episode: records at every Δ,
+    trajectories, front-end configurations, sim and wall time (``wall``: perf_counter at start).
+    """
+    records = [
+        {"scenario": scenario, "frontend": name, "seed": seed, "delta_m": delta, **score}
+        for delta in DELTAS
+        for name, score in env.score(delta).items()
+    ]
     gt, estimates = env.trajectories()
-    result = {
-        "scenario": spec.name,
+    return {
+        "scenario": scenario,
         "seed": seed,
         "records": records,
         "ground_truth": (gt.stamps, gt.poses),
         "estimates": {n: (t.stamps, t.poses) for n, t in estimates.items()},
-        "configs": {n: fe.config() for n, fe in fes.items()},
+        "configs": {n: fe.config() for n, fe in frontends.items()},
         "sim_seconds": float(info["time"]),
         "wall_seconds": time.perf_counter() - wall,
-        "laps_completed": float(info["laps_completed"]),
     }
-    env.close()
-    return result
 
 
 def run_bench(config: BenchConfig) -> list[dict]:

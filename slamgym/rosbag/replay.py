@@ -18,7 +18,7 @@ def replay(bag: str | os.PathLike, frontends: tuple[str, ...], progress: bool = 
     from tqdm import tqdm
 
     from slamgym.envs.replay_env import BagReplayEnv
-    from slamgym.evaluation.bench import DELTAS
+    from slamgym.evaluation.bench import DELTAS, episode_result
     from slamgym.evaluation.frontends import make_frontend
     from slamgym.evaluation.wrappers import SlamEvaluation
 
@@ -42,24 +42,10 @@ def replay(bag: str | os.PathLike, frontends: tuple[str, ...], progress: bool = 
                 obs, _, terminated, truncated, info = env.step(action)
                 done = terminated or truncated
                 bar.update(1)
-        records = [
-            {"scenario": base.scenario, "frontend": name, "seed": seed, "delta_m": d, **score}
-            for d in DELTAS
-            for name, score in env.score(d).items()
-        ]
-        gt, estimates = env.trajectories()
-        return {
-            "scenario": base.scenario,
-            "seed": seed,
-            "records": records,
-            "ground_truth": (gt.stamps, gt.poses),
-            "estimates": {n: (t.stamps, t.poses) for n, t in estimates.items()},
-            "configs": {n: fe.config() for n, fe in fes.items()},
-            "sim_seconds": float(info["time"]),
-            "wall_seconds": time.perf_counter() - wall,
-            "laps_completed": base.bag.metadata.get("laps_completed"),
-            "bag": str(bag),
-        }
+        result = episode_result(env, base.scenario, seed, fes, info, wall)
+        result["laps_completed"] = base.bag.metadata.get("laps_completed")
+        result["bag"] = str(bag)
+        return result
     finally:
         env.close()
 
