@@ -6,7 +6,7 @@ CONSTRAINTS ?= constraints.txt
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.slamgym-installed
 SCENARIO ?= all
-LAPS ?= 2
+LAPS ?=
 export MUJOCO_GL ?= egl
 
 .PHONY: setup system-deps test lint bench drive bench-sim clean
@@ -41,12 +41,13 @@ lint: setup
 test: setup
 	$(BIN)/python -m pytest -q
 
-# the main job: every front-end on the six scenarios, Tables 4.1 / 4.2, files in bench_results/
+# the main job: the seven benchmark systems on the six scenarios, Tables 4.1 / 4.2, files in
+# bench_results/. One lap by default (~45 min on 2 cores); LAPS=2 is the seed's protocol.
 bench: setup
-	$(BIN)/slamgym bench --laps $(LAPS) --out bench_results --force
+	$(BIN)/slamgym bench --laps $(or $(LAPS),1) --out bench_results --force
 
 drive: setup
-	$(BIN)/slamgym drive $(SCENARIO) --laps $(LAPS)
+	$(BIN)/slamgym drive $(SCENARIO) --laps $(or $(LAPS),2)
 
 bench-sim: setup
 	$(BIN)/slamgym bench-sim

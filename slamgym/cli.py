@@ -102,13 +102,19 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
 
 def _frontend_list(text: str) -> list[str]:
-    from slamgym.evaluation.frontends import FRONTENDS
+    from slamgym.evaluation.frontends import BENCHMARK_FRONTENDS, FRONTENDS
 
-    names = list(FRONTENDS) if text.lower() == "all" else [t.strip() for t in text.split(",")]
+    if text.lower() == "default":
+        names = list(BENCHMARK_FRONTENDS)
+    elif text.lower() == "all":
+        names = list(FRONTENDS)
+    else:
+        names = [t.strip() for t in text.split(",")]
     unknown = [n for n in names if n not in FRONTENDS]
     if unknown or not names:
         raise argparse.ArgumentTypeError(
-            f"unknown front-end(s) {unknown}; expected a comma-separated list of {list(FRONTENDS)}"
+            f"unknown front-end(s) {unknown}; expected 'default', 'all' or a comma-separated "
+            f"list of {list(FRONTENDS)}"
         )
     return names
 
@@ -314,7 +320,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_scenarios(p)
     p.add_argument(
-        "--frontends", type=_frontend_list, default="all", help="comma-separated names or 'all'"
+        "--frontends",
+        type=_frontend_list,
+        default="default",
+        help="comma-separated names, 'default' (the seven benchmark systems: wheel, kiss-icp, "
+        "lidar, lidar-inertial, vineslam, kiss-slam, slamgym-pgo) or 'all' (also the "
+        "vineslam-<prior> variants)",
     )
     _add_laps_and_seed(p)
     p.add_argument("--out", default="bench_results", help="output folder (bench_results)")
@@ -415,7 +426,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("bag", help="bag folder written by `slamgym record`")
     p.add_argument(
-        "--frontends", type=_frontend_list, default="all", help="comma-separated names or 'all'"
+        "--frontends",
+        type=_frontend_list,
+        default="default",
+        help="comma-separated names, 'default' (the seven benchmark systems: wheel, kiss-icp, "
+        "lidar, lidar-inertial, vineslam, kiss-slam, slamgym-pgo) or 'all' (also the "
+        "vineslam-<prior> variants)",
     )
     p.add_argument("--out", help="also write results.json/.csv/.md, TUM files and plots here")
     p.add_argument("--force", action="store_true", help="overwrite results already in --out")

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from slamgym.cli import main
+from slamgym.cli import _frontend_list, main
 
 
 @pytest.mark.parametrize(
@@ -39,3 +39,23 @@ def test_bench_refuses_to_overwrite_results(tmp_path, capsys):
     assert main(["bench", "--out", str(tmp_path), "--frontends", "wheel"]) == 1
     assert "exists" in capsys.readouterr().err
     assert (tmp_path / "results.json").read_text() == "[]"
+
+
+def test_frontend_sets_default_is_the_seven_systems_and_all_adds_the_variants():
+    from slamgym.cli import build_parser
+    from slamgym.evaluation.frontends import FRONTENDS
+
+    parser = build_parser()
+    default = parser.parse_args(["bench"]).frontends  # argparse converts the string default
+    assert default == [
+        "wheel",
+        "kiss-icp",
+        "lidar",
+        "lidar-inertial",
+        "vineslam",
+        "kiss-slam",
+        "slamgym-pgo",
+    ]
+    every = _frontend_list("all")
+    assert every == list(FRONTENDS)
+    assert {"vineslam-wheel", "vineslam-lidar-inertial"} <= set(every) - set(default)

@@ -71,6 +71,18 @@ FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "vineslam-lidar-inertial": _vineslam("lidar-inertial"),
 }
 
+# The seven systems of the benchmark (DESIGN.md), the bench's default; the vineslam-<prior>
+# variants are for the prior comparison and run only when named (or with "all").
+BENCHMARK_FRONTENDS = (
+    "wheel",
+    "kiss-icp",
+    "lidar",
+    "lidar-inertial",
+    "vineslam",
+    "kiss-slam",
+    "slamgym-pgo",
+)
+
 
 def make_frontend(name: str, **kw) -> Frontend:
     """A new front-end by registry name; keyword arguments go to its constructor."""
@@ -83,4 +95,4 @@ def make_frontend(name: str, **kw) -> Frontend:
     return factory(**kw)
 
 
-__all__ = ["FRONTENDS", "Frontend", "FrontendSpec", "make_frontend"]
+__all__ = ["BENCHMARK_FRONTENDS", "FRONTENDS", "Frontend", "FrontendSpec", "make_frontend"]
