@@ -303,12 +303,16 @@ class DynamicCaster:
         """Distances (n,) float64 along unit ``directions`` (n,3) from one ``origin`` (3,).
 
         One ``mj_multiRay`` call on the group's geoms only (``flg_static=0``) as they are in
-        ``data``; inf on a miss or beyond ``cutoff``.
+        ``data``; inf on a miss or beyond ``cutoff``. With primitive geoms the call runs on the
+        compact model (:meth:`cast_snapshot`), which skips looping over the whole hall.
         """
         directions = np.ascontiguousarray(directions, dtype=np.float64).reshape(-1, 3)
         n = len(directions)
         if not self.active:
             return np.full(n, np.inf)
+        if self._ray_model is not None:
+            origin = np.asarray(origin, dtype=np.float64).reshape(1, 3)
+            return self.cast_snapshot(self.snapshot(data), origin, directions[None], cutoff)[0]
         if len(self._dist) != n:
             self._geomid = np.empty(n, dtype=np.int32)
             self._dist = np.empty(n, dtype=np.float64)
