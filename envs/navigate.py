@@ -97,8 +97,9 @@ class NavigateEnv(gym.Env):
     step in the same run. 1,440 rays are 1/20 of the full scan; the
     physics is not reduced (fewer substeps or a longer timestep would change the robot's
     dynamics, which SlamEnv's 5 ms step was validated with). The scan is cast at the step's end
-    pose (no motion distortion, unlike SlamEnv's spinning scan). In Dynamic the pedestrians are
-    moved every substep as in SlamEnv and cast with MuJoCo's ray functions.
+    pose (no motion distortion, unlike SlamEnv's spinning scan). In Dynamic the pedestrians, which
+    are kinematic and collide with nothing, are placed once per step at its end time (where the
+    scan and the collision test see them) and cast with MuJoCo's ray functions.
 
     **Reset options**: ``start_pose`` (x m, y m, yaw rad) and ``goal`` (x m, y m) replace the
     drawn ones (world frame; not checked against free space).
@@ -308,12 +309,12 @@ class NavigateEnv(gym.Env):
                 (cmd[0] - half) / C.WHEEL_RADIUS,
                 (cmd[0] + half) / C.WHEEL_RADIUS,
             ]
-            if self._peds:  # people move every substep, as in SlamEnv
-                for _ in range(C.SUBSTEPS):
-                    sim._place_pedestrians(d.time)
-                    mujoco.mj_step(m, d)
-            else:
-                mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
+            mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
+            if self._peds:
+                # People are kinematic and touch nothing (contype 0), so only where they are
+                # when the scan is cast and the collision test runs (the step's end) matters.
+                sim._place_pedestrians(d.time)
+                mujoco.mj_kinematics(m, d)
             check_physics(d, sim._warn0)
             sim_obs = {"wheels": sim.encoders.read(d.qpos[sim._wheel_qpos])}
         self._steps += 1
