@@ -44,6 +44,14 @@ def _write_json(path: str | None, payload) -> None:
     print(f"wrote {target}")
 
 
+def _would_overwrite(path: Path, force: bool) -> bool:
+    """True (after saying so on stderr) when ``path`` exists and ``--force`` was not given."""
+    if path.exists() and not force:
+        print(f"{path} exists; choose another --out or pass --force", file=sys.stderr)
+        return True
+    return False
+
+
 def cmd_drive(args: argparse.Namespace) -> int:
     from slamgym.drive import drive
 
@@ -123,8 +131,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from slamgym.evaluation.bench import BenchConfig, format_tables, run_bench
 
     out = Path(args.out)
-    if (out / "results.json").exists() and not args.force:
-        print(f"{out}/results.json exists; choose another --out or pass --force", file=sys.stderr)
+    if _would_overwrite(out / "results.json", args.force):
         return 1
     config = BenchConfig(
         scenarios=tuple(args.scenarios),
@@ -177,9 +184,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from slamgym.rosbag import BagError
     from slamgym.rosbag.replay import replay, write_replay_outputs
 
-    if args.out and (Path(args.out) / "results.json").exists() and not args.force:
-        msg = f"{args.out}/results.json exists; choose another --out or pass --force"
-        print(msg, file=sys.stderr)
+    if args.out and _would_overwrite(Path(args.out) / "results.json", args.force):
         return 1
     try:
         result = replay(args.bag, tuple(args.frontends), progress=not args.quiet)
@@ -222,8 +227,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     from slamgym.agents.training import TrainConfig, train
 
     out = Path(args.out)
-    if (out / "model.zip").exists() and not args.force:
-        print(f"{out}/model.zip exists; choose another --out or pass --force", file=sys.stderr)
+    if _would_overwrite(out / "model.zip", args.force):
         return 1
     config = TrainConfig(
         env_id=args.env,
