@@ -11,7 +11,7 @@ from gymnasium import spaces
 
 from slamgym import constants as C
 from slamgym.envs.free_space import FreeSpace, scenario_free_space
-from slamgym.envs.slam_env import SlamEnv
+from slamgym.envs.slam_env import SlamEnv, parse_start_pose
 from slamgym.physics import check_physics
 from slamgym.transforms import rpy_from_mat
 
@@ -246,7 +246,7 @@ class NavigateEnv(gym.Env):
         rng = self.np_random
         start, yaw, goal = self._draw_task(rng)
         if options and options.get("start_pose") is not None:
-            x, y, yaw = (float(v) for v in options["start_pose"])
+            x, y, yaw = parse_start_pose(options["start_pose"])
             start = np.array([x, y])
         if options and options.get("goal") is not None:
             goal = np.asarray(options["goal"], dtype=float).reshape(2)

@@ -218,7 +218,7 @@ class SlamEnv(gym.Env):
         ahead = np.asarray(self.route[1], dtype=float) - start
         yaw = math.atan2(ahead[1], ahead[0])
         if options and options.get("start_pose") is not None:  # the navigation task's start
-            x, y, yaw = _start_pose(options["start_pose"])
+            x, y, yaw = parse_start_pose(options["start_pose"])
             start = np.array([x, y])
         q = self._free_qpos
         d.qpos[q : q + 3] = [start[0], start[1], C.WHEEL_RADIUS]
@@ -403,7 +403,7 @@ class SlamEnv(gym.Env):
             self._viewer = None
 
 
-def _start_pose(value) -> tuple[float, float, float]:
+def parse_start_pose(value) -> tuple[float, float, float]:
     """``options["start_pose"]`` of :meth:`SlamEnv.reset`: (x m, y m, yaw rad) on the floor."""
     try:
         x, y, yaw = (float(v) for v in value)
