@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import bisect
+
 import numpy as np
 
 from slamgym.envs.scenarios.base import PedestrianLoop
@@ -19,18 +21,21 @@ class Pedestrians:
                 raise ValueError(f"pedestrian loop {loop!r}: needs >= 2 waypoints and speed > 0")
             seg = np.roll(pts, -1, axis=0) - pts
             length = np.linalg.norm(seg, axis=1)
-            self._paths.append((pts, seg, length, np.concatenate(([0.0], np.cumsum(length)))))
+            cum = np.concatenate(([0.0], np.cumsum(length)))
+            yaw = [float(np.arctan2(dy, dx)) for dx, dy in seg]  # heading on each segment
+            # plain floats and lists: poses() runs every step, on a handful of walkers
+            self._paths.append((pts.tolist(), seg.tolist(), length.tolist(), cum.tolist(), yaw))
 
     def __len__(self) -> int:
         return len(self.loops)
 
     def poses(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(xy (N,2), yaw (N,)) of every pedestrian at time t."""
-        xy = np.zeros((len(self.loops), 2))
-        yaw = np.zeros(len(self.loops))
-        for i, (loop, (pts, seg, length, cum)) in enumerate(zip(self.loops, self._paths)):
+        xy, yaw = [], []
+        for loop, (pts, seg, length, cum, heading) in zip(self.loops, self._paths):
             s = (loop.phase_m + loop.speed * t) % cum[-1]
-            k = int(np.searchsorted(cum, s, side="right") - 1)
-            xy[i] = pts[k] + seg[k] * ((s - cum[k]) / length[k])
-            yaw[i] = np.arctan2(seg[k, 1], seg[k, 0])
-        return xy, yaw
+            k = bisect.bisect_right(cum, s) - 1  # the segment holding arc length s
+            f = (s - cum[k]) / length[k]
+            xy.append((pts[k][0] + seg[k][0] * f, pts[k][1] + seg[k][1] * f))
+            yaw.append(heading[k])
+        return np.array(xy).reshape(-1, 2), np.array(yaw)
