@@ -12,8 +12,7 @@ from gymnasium import spaces
 from slamgym import constants as C
 from slamgym.envs.free_space import FreeSpace, scenario_free_space
 from slamgym.envs.slam_env import SlamEnv, parse_start_pose
-from slamgym.physics import check_physics
-from slamgym.transforms import rpy_from_mat
+from slamgym.physics import FATAL_WARNINGS, check_physics
 
 #: the VLP-16 rings cast for the scan (deg): the four lowest-looking of the sensor's 16; the
 #: upper rings only see what is taller than the sensor (0.96 m), which the lower ones see too
@@ -22,6 +21,11 @@ SCAN_RINGS_DEG = (-15.0, -11.0, -7.0, -3.0)
 SPAWN_MARGIN = 0.15
 #: a contact whose normal is closer than this to vertical is support (floor, ramp), not a hit
 SUPPORT_NORMAL_Z = math.cos(math.radians(45.0))
+#: roll or pitch beyond this (rad) is tipped over
+TIP_ANGLE = math.radians(60.0)
+#: metres added to the pedestrians' bounds when choosing the scan columns to cast at them (float
+#: slack: a wider bound only casts more rays, never changes a distance)
+CULL_SLACK = 1e-6
 
 
 class NavigateEnv(gym.Env):
@@ -158,6 +162,8 @@ class NavigateEnv(gym.Env):
         self.goal_tolerance = float(goal_tolerance)
         self.max_steps = max_steps
         self.speed_scale = np.array([max_linear_speed, max_angular_speed])
+        self._speed = (float(max_linear_speed), float(max_angular_speed))
+        self._motor_l, self._motor_r = (int(i) for i in self.sim._motors)
         self.scan_range = float(scan_range)
         self.pose_source = pose_source
         self.weights = (progress_weight, time_penalty, goal_reward, collision_penalty)
@@ -186,6 +192,8 @@ class NavigateEnv(gym.Env):
         self._is_robot = m.geom_group == C.GROUP_ROBOT_COLLISION
         self._is_static = m.geom_group == C.GROUP_STATIC
         self._peds = bool(len(self.sim._ped_mocap))
+        self._ped_mocap = np.asarray(self.sim._ped_mocap, dtype=int)
+        self._fatal = np.array([int(w) for w in FATAL_WARNINGS])
         if self._peds:
             self._ped_radius = float(
                 max(
@@ -224,6 +232,8 @@ class NavigateEnv(gym.Env):
         self.robot_centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))  # in base_link, m
         self.robot_radius = float(np.linalg.norm(pts - self.robot_centre, axis=1).max())
         self._boxes = boxes
+        self._box_centre = np.array([c for c, _ in boxes]).reshape(-1, 1, 2)  # (B, 1, 2)
+        self._box_half = np.array([h for _, h in boxes]).reshape(-1, 1, 2)
 
     def _scan_setup(self, rings: tuple[float, ...]) -> None:
         if not rings or any(not -15.0 <= e <= 15.0 for e in rings):
@@ -236,6 +246,10 @@ class NavigateEnv(gym.Env):
         self._dirs_lidar = dirs.reshape(-1, 3)  # (R*360, 3) in the lidar frame
         self._n_rings = len(rings)
         self._rays = np.empty((len(self._dirs_lidar), 6), dtype=np.float32)
+        self._ring_start = 360 * np.arange(len(rings))[:, None]  # ray index of column 0, per ring
+        self._cull_cols = np.zeros(360, dtype=bool)
+        radius = self.sim.lidar.dynamic._radius
+        self._cull_radius = [float(r) + CULL_SLACK for r in radius]
         cfg = self.sim.lidar.config
         noise = cfg.range_noise_std if self._scan_noise is None else self._scan_noise
         self._range_limits = (cfg.min_range, cfg.max_range, noise)
@@ -293,33 +307,42 @@ class NavigateEnv(gym.Env):
         if not hasattr(self, "_path"):
             raise RuntimeError("NavigateEnv.step() called before reset(); call env.reset() first")
         a = np.asarray(action, dtype=np.float64)
-        if a.shape != (2,) or not np.isfinite(a).all():
+        if a.shape != (2,):
             raise ValueError(f"action {a.tolist()}; expected 2 finite numbers in [-1, 1]")
-        cmd = np.clip(a, -1.0, 1.0) * self.speed_scale
+        a0, a1 = float(a[0]), float(a[1])
+        if not (math.isfinite(a0) and math.isfinite(a1)):
+            raise ValueError(f"action {a.tolist()}; expected 2 finite numbers in [-1, 1]")
+        # plain floats: the same IEEE clip and products as numpy's on the (2,) array, cheaper
+        v = min(max(a0, -1.0), 1.0) * self._speed[0]
+        w = min(max(a1, -1.0), 1.0) * self._speed[1]
         sim = self.sim
         d = sim.data
         q = sim._free_qpos
         xy0 = d.qpos[q : q + 2].copy()
         if self._full_sensing:
-            sim_obs = sim.step(cmd.astype(np.float32))[0]
+            sim_obs = sim.step(np.array([v, w], dtype=np.float32))[0]
         else:
             m = sim.model
-            half = 0.5 * C.WHEEL_BASE * cmd[1]
-            d.ctrl[sim._motors] = [
-                (cmd[0] - half) / C.WHEEL_RADIUS,
-                (cmd[0] + half) / C.WHEEL_RADIUS,
-            ]
+            half = 0.5 * C.WHEEL_BASE * w
+            ctrl = d.ctrl
+            ctrl[self._motor_l] = (v - half) / C.WHEEL_RADIUS
+            ctrl[self._motor_r] = (v + half) / C.WHEEL_RADIUS
             mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
             if self._peds:
                 # People are kinematic and touch nothing (contype 0), so only where they are
                 # when the scan is cast and the collision test runs (the step's end) matters.
                 sim._place_pedestrians(d.time)
                 mujoco.mj_kinematics(m, d)
-            check_physics(d, sim._warn0)
+            # check_physics's test, with its error raised only when something is wrong
+            if (d.warning.number[self._fatal] > sim._warn0).any() or not (
+                np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()
+            ):
+                check_physics(d, sim._warn0)
             sim_obs = {"wheels": sim.encoders.read(d.qpos[sim._wheel_qpos])}
         self._steps += 1
         T = self._pose()
-        self._path += float(np.linalg.norm(T[:2, 3] - xy0))
+        moved = T[:2, 3] - xy0
+        self._path += math.sqrt(moved.dot(moved))  # np.linalg.norm's sum, without its overhead
         wheels = sim_obs["wheels"]
         dw = (wheels - self._wheels) * C.WHEEL_RADIUS / C.LIDAR_PERIOD  # wheel rim speeds, m/s
         self._wheels = wheels
@@ -333,8 +356,10 @@ class NavigateEnv(gym.Env):
         reward = w_prog * (self._dist - dist) - w_time
         self._dist = dist
         hit = self._collision(T)
-        roll, pitch, _ = rpy_from_mat(T[:3, :3])
-        tipped = max(abs(roll), abs(pitch)) > math.radians(60.0)
+        # roll and pitch as slamgym.transforms.rpy_from_mat (ZYX) computes them
+        pitch = math.asin(min(max(-T[2, 0], -1.0), 1.0))
+        roll = math.atan2(T[2, 1], T[2, 2])
+        tipped = max(abs(roll), abs(pitch)) > TIP_ANGLE
         success = dist <= self.goal_tolerance and hit is None
         if success:
             reward += r_goal
@@ -357,7 +382,8 @@ class NavigateEnv(gym.Env):
         return T
 
     def _true_distance(self, T: np.ndarray) -> float:
-        return float(np.linalg.norm(T[:2, 3] - self.goal))
+        gap = T[:2, 3] - self.goal
+        return math.sqrt(gap.dot(gap))  # np.linalg.norm's sum, without its overhead
 
     def _estimate(self, T: np.ndarray) -> np.ndarray:
         """world<-base_link as the robot believes it: truth, or start pose @ front-end estimate."""
@@ -388,17 +414,63 @@ class NavigateEnv(gym.Env):
         self._rays[:, 3:] = dirs
         t = sim.lidar.static.cast_rays(self._rays)
         if self._peds:
-            people = sim.lidar.dynamic.cast(sim.data, origin, dirs, 2.0 * self.scan_range)
-            t = np.minimum(t, people.astype(np.float32))
+            rays = self._people_rays(origin, T_lidar[:3, :3])
+            if len(rays):
+                caster = sim.lidar.dynamic
+                people = caster.cast_snapshot(
+                    self._snapshot, origin[None], dirs[rays][None], 2.0 * self.scan_range
+                )[0]
+                t[rays] = np.minimum(t[rays], people.astype(np.float32))
         r_min, r_max, noise = self._range_limits
         if noise > 0:
-            t = t + self.np_random.normal(0.0, noise, t.shape).astype(np.float32)
+            t += self.np_random.normal(0.0, noise, t.shape).astype(np.float32)
         ray = self._rays
         z = ray[:, 2] + t * ray[:, 5]
         keep = (t >= r_min) & (t <= r_max) & (z >= 0.05) & (z <= 1.3)
         horizontal = np.where(keep, t * np.hypot(ray[:, 3], ray[:, 4]), np.inf)
         nearest = horizontal.reshape(self._n_rings, 360).min(axis=0)
         return np.minimum(nearest, self.scan_range) / self.scan_range
+
+    def _people_rays(self, origin: np.ndarray, R: np.ndarray) -> np.ndarray:
+        """Indices of the scan rays that can hit a pedestrian (conservative), sorted.
+
+        ``origin`` (3,) and ``R`` (3,3) are the lidar's world pose. Each pedestrian geom is
+        bounded by a swept sphere (:meth:`DynamicCaster.segment_ends`: a capsule's axis and
+        radius r, else the bounding sphere). A ray that hits it passes, seen from above in the
+        lidar frame, within r of the axis' projection, so its azimuth lies within
+        asin(r / d) of the projection's azimuth span (d: the projection's distance to the
+        origin; every azimuth when d <= r). Only the 1° columns in those spans are cast: every
+        other ray misses every pedestrian, so the scan is the same as casting all rays.
+        """
+        caster = self.sim.lidar.dynamic
+        self._snapshot = caster.snapshot(self.sim.data)
+        v = (caster.segment_ends(self._snapshot) - origin) @ R  # ends in the lidar frame (2G, 3)
+        ng = len(caster.geom_ids)
+        xy = v[:, :2].tolist()
+        cols = self._cull_cols
+        cols[:] = False
+        for g, r in enumerate(self._cull_radius):
+            (x1, y1), (x2, y2) = xy[g], xy[g + ng]
+            dist = _origin_segment_distance(x1, y1, x2, y2)
+            if dist <= r:
+                return np.arange(len(self._dirs_lidar))
+            a1 = math.atan2(y1, x1)
+            span = (math.atan2(y2, x2) - a1 + math.pi) % (2.0 * math.pi) - math.pi
+            half = math.asin(r / dist) + CULL_SLACK
+            lo = math.ceil(math.degrees(a1 + min(span, 0.0) - half))
+            hi = math.floor(math.degrees(a1 + max(span, 0.0) + half))
+            if hi < lo:  # narrower than a degree, between two columns
+                continue
+            if hi - lo >= 359:
+                return np.arange(len(self._dirs_lidar))
+            lo %= 360
+            hi %= 360
+            if lo <= hi:
+                cols[lo : hi + 1] = True
+            else:  # the span wraps through 0°
+                cols[lo:] = True
+                cols[: hi + 1] = True
+        return (self._ring_start + np.flatnonzero(cols)).ravel()
 
     def _collision(self, T: np.ndarray) -> str | None:
         """Name of what the robot is pushing against (see Episode end), or None."""
@@ -417,13 +489,21 @@ class NavigateEnv(gym.Env):
                 other = geom[k, 1] if robot[k, 0] else geom[k, 0]
                 return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, int(other)) or f"geom{other}"
         if self._peds:
-            xy, _ = self.sim.pedestrians.poses(float(d.time))
+            if self._full_sensing:  # SlamEnv placed them at its last substep's start
+                xy, _ = self.sim.pedestrians.poses(float(d.time))
+            else:  # placed at d.time by step()
+                xy = d.mocap_pos[self._ped_mocap, :2]
+            # nobody within the robot's bounding circle + a person's radius: nobody touches a box
+            cx, cy = T[:2, :2] @ self.robot_centre + T[:2, 3]
+            reach = (self.robot_radius + self._ped_radius + CULL_SLACK) ** 2
+            if all((px - cx) ** 2 + (py - cy) ** 2 > reach for px, py in xy.tolist()):
+                return None
             local = (xy - T[:2, 3]) @ T[:2, :2]  # people in base_link
-            for centre, half in self._boxes:
-                gap = np.maximum(np.abs(local - centre) - half, 0.0)
-                close = np.flatnonzero(np.hypot(gap[:, 0], gap[:, 1]) < self._ped_radius)
-                if len(close):
-                    return f"{C.PEDESTRIAN_PREFIX}{int(close[0])}"
+            gap = np.maximum(np.abs(local - self._box_centre) - self._box_half, 0.0)  # (B, P, 2)
+            close = np.hypot(gap[..., 0], gap[..., 1]) < self._ped_radius
+            if close.any():
+                box = int(np.flatnonzero(close.any(axis=1))[0])  # the first box, as a loop would
+                return f"{C.PEDESTRIAN_PREFIX}{int(np.flatnonzero(close[box])[0])}"
         return None
 
     def _info(self, T, est, success, hit) -> dict:
@@ -460,6 +540,14 @@ def _pair(value, name: str) -> tuple[float, float]:
     if not (0 < lo <= hi and math.isfinite(hi)):
         raise ValueError(f"{name} = {value!r}; expected 0 < min <= max (m)")
     return lo, hi
+
+
+def _origin_segment_distance(x1: float, y1: float, x2: float, y2: float) -> float:
+    """Distance (m) from (0, 0) to the segment (x1, y1)-(x2, y2)."""
+    dx, dy = x2 - x1, y2 - y1
+    length2 = dx * dx + dy * dy
+    u = 0.0 if length2 == 0.0 else min(max(-(x1 * dx + y1 * dy) / length2, 0.0), 1.0)
+    return math.hypot(x1 + u * dx, y1 + u * dy)
 
 
 def _positive(value, name: str) -> None:

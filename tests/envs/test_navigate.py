@@ -168,3 +168,48 @@ def test_bad_action_is_refused():
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action"):
         env.step(np.array([np.nan, 0.0]))
+
+
+def test_pedestrian_ray_culling_keeps_every_hit():
+    """The scan casts only the columns near people: every ray that hits one must be among them."""
+    env = NavigateEnv("Dynamic", scan_noise_std=0.0)
+    caster = env.sim.lidar.dynamic
+    rng = np.random.default_rng(4)
+    hits = kept = total = 0
+    for seed in range(3):
+        xy, _ = env.sim.pedestrians.poses(0.0)  # start 2.5 m from a person: they are in view
+        x, y = xy[seed] + 2.5 * np.array([math.cos(seed), math.sin(seed)])
+        env.reset(seed=seed, options={"start_pose": (x, y, float(seed))})
+        for _ in range(40):
+            _, _, term, trunc, info = env.step(rng.uniform(-1, 1, 2))
+            T = info["ground_truth"]["pose"] @ env.sim.extrinsics["lidar"]
+            origin, R = T[:3, 3], T[:3, :3]
+            dirs = env._dirs_lidar @ R.T
+            every = caster.cast(env.sim.data, origin, dirs, 2.0 * env.scan_range)
+            cast = env._people_rays(origin, R)
+            hit = np.flatnonzero(np.isfinite(every))
+            assert np.isin(hit, cast).all(), (seed, np.setdiff1d(hit, cast))
+            hits, kept, total = hits + len(hit), kept + len(cast), total + len(dirs)
+            if term or trunc:
+                break
+    assert hits > 200  # people were seen, so the check has teeth
+    assert kept < 0.1 * total  # and most rays were not cast at them
+    # the sensor inside a person's bound: every ray is cast
+    centre = env.sim.data.geom_xpos[caster.geom_ids[0]]
+    assert len(env._people_rays(centre, np.eye(3))) == len(env._dirs_lidar)
+
+
+def test_pedestrian_poses_follow_the_loops():
+    """Pedestrians.poses (plain-float fast path) against a direct numpy evaluation."""
+    ped = NavigateEnv("Dynamic").sim.pedestrians
+    for t in np.linspace(0.0, 500.0, 97):
+        xy, yaw = ped.poses(float(t))
+        for i, loop in enumerate(ped.loops):
+            pts = np.asarray(loop.waypoints, dtype=float)
+            seg = np.roll(pts, -1, axis=0) - pts
+            cum = np.concatenate(([0.0], np.cumsum(np.linalg.norm(seg, axis=1))))
+            s = (loop.phase_m + loop.speed * t) % cum[-1]
+            k = int(np.searchsorted(cum, s, side="right") - 1)
+            expected = pts[k] + seg[k] * ((s - cum[k]) / (cum[k + 1] - cum[k]))
+            np.testing.assert_allclose(xy[i], expected, atol=1e-12)
+            assert yaw[i] == pytest.approx(math.atan2(seg[k, 1], seg[k, 0]), abs=1e-12)
