@@ -11,7 +11,9 @@ Both as steps per wall second and per CPU second of the benchmark process
 (``time.process_time``): on a machine shared with other jobs the wall figure measures the
 load, the CPU figure the env's own cost on one core. Then, on one fixed pose, the per-step
 cost of the two big parts of a navigation step: ``physics`` (the 20 ``mj_step`` substeps of
-5 ms) and ``scan`` (the 1,440-ray cast and its reduction). Figures are medians over the
+5 ms, robot at rest) and ``scan`` (the 1,440-ray cast and its reduction); ``driving`` is the
+physics again while the robot follows random commands (the solver needs more iterations while
+it accelerates, so this is what a random-action step pays). Figures are medians over the
 repeats. Pin to one core for a one-core figure::
 
     taskset -c 1 .venv/bin/python benchmarks/bench_navigate.py --scenarios Static,Dynamic
@@ -56,7 +58,8 @@ def _parts(scenario: str, n: int = 300) -> dict:
     env.reset(seed=0)
     m, d = env.sim.model, env.sim.data
     T = env._pose()
-    out = {}
+    out = {"driving_ms": _driving_physics_ms(env, n)}
+    env.reset(seed=0)
     for name, fn in (
         ("physics_ms", lambda: mujoco.mj_step(m, d, nstep=20)),
         ("scan_ms", lambda: env._scan(T)),
@@ -67,6 +70,22 @@ def _parts(scenario: str, n: int = 300) -> dict:
             fn()
         out[name] = 1e3 * (time.perf_counter() - t) / n
     return out
+
+
+def _driving_physics_ms(env, n: int) -> float:
+    """ms per 20 substeps of ``mj_step`` under random wheel commands (as ``step`` sets them)."""
+    from slamgym import constants as C
+
+    m, d, motors = env.sim.model, env.sim.data, env.sim._motors
+    rng = np.random.default_rng(0)
+    total = 0.0
+    for v, w in rng.uniform(-1.0, 1.0, (n, 2)) * env.speed_scale:
+        half = 0.5 * C.WHEEL_BASE * w
+        d.ctrl[motors] = [(v - half) / C.WHEEL_RADIUS, (v + half) / C.WHEEL_RADIUS]
+        t = time.perf_counter()
+        mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
+        total += time.perf_counter() - t
+    return 1e3 * total / n
 
 
 def bench(scenarios: list[str], steps: int, slam_steps: int, repeats: int) -> dict:
@@ -90,6 +109,7 @@ def bench(scenarios: list[str], steps: int, slam_steps: int, repeats: int) -> di
             "speedup": float(nav_cpu / slam_cpu),
             "physics_ms_per_step": float(np.median([p["physics_ms"] for p in parts])),
             "scan_ms_per_step": float(np.median([p["scan_ms"] for p in parts])),
+            "driving_physics_ms_per_step": float(np.median([p["driving_ms"] for p in parts])),
         }
         nav.close()
         slam.close()
@@ -109,14 +129,18 @@ def main(argv: list[str] | None = None) -> int:
     cores = sorted(os.sched_getaffinity(0))
     print(f"cores {cores}, medians of {args.repeats} runs")
     print("steps/s per wall second (per CPU second of the process); x = CPU-time ratio")
-    head = ("scenario", "navigate", "SlamEnv", "x", "physics", "scan")
-    print(f"{head[0]:<18} {head[1]:>12} {head[2]:>10} {head[3]:>6} {head[4]:>9} {head[5]:>7}")
+    head = ("scenario", "navigate", "SlamEnv", "x", "physics", "scan", "driving")
+    print(
+        f"{head[0]:<18} {head[1]:>12} {head[2]:>10} {head[3]:>6} {head[4]:>9} {head[5]:>7} "
+        f"{head[6]:>9}"
+    )
     for name, r in res.items():
         nav = f"{r['navigate_steps_per_s']:.0f} ({r['navigate_steps_per_cpu_s']:.0f})"
         slam = f"{r['slam_env_steps_per_s']:.0f} ({r['slam_env_steps_per_cpu_s']:.0f})"
         print(
             f"{name:<18} {nav:>12} {slam:>10} {r['speedup']:>6.1f} "
-            f"{r['physics_ms_per_step']:>7.2f}ms {r['scan_ms_per_step']:>5.2f}ms"
+            f"{r['physics_ms_per_step']:>7.2f}ms {r['scan_ms_per_step']:>5.2f}ms "
+            f"{r['driving_physics_ms_per_step']:>7.2f}ms"
         )
     if args.json:
         with open(args.json, "w") as f:

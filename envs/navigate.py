@@ -248,8 +248,9 @@ class NavigateEnv(gym.Env):
         self._rays = np.empty((len(self._dirs_lidar), 6), dtype=np.float32)
         self._ring_start = 360 * np.arange(len(rings))[:, None]  # ray index of column 0, per ring
         self._cull_cols = np.zeros(360, dtype=bool)
-        radius = self.sim.lidar.dynamic._radius
-        self._cull_radius = [float(r) + CULL_SLACK for r in radius]
+        caster = self.sim.lidar.dynamic
+        self._cull_radius = [float(r) + CULL_SLACK for r in caster._radius]
+        self._cull_half_len = caster._half_len[:, None]
         cfg = self.sim.lidar.config
         noise = cfg.range_noise_std if self._scan_noise is None else self._scan_noise
         self._range_limits = (cfg.min_range, cfg.max_range, noise)
@@ -443,14 +444,15 @@ class NavigateEnv(gym.Env):
         other ray misses every pedestrian, so the scan is the same as casting all rays.
         """
         caster = self.sim.lidar.dynamic
-        self._snapshot = caster.snapshot(self.sim.data)
-        v = (caster.segment_ends(self._snapshot) - origin) @ R  # ends in the lidar frame (2G, 3)
+        snap = self._snapshot = caster.snapshot(self.sim.data)
         ng = len(caster.geom_ids)
-        xy = v[:, :2].tolist()
+        # segment_ends in the lidar frame: centre -/+ half-length * the geom's z axis
+        centre = (snap[:ng, :3] - origin) @ R
+        offset = (self._cull_half_len * snap[:ng, 5::3]) @ R  # xmat[2::3] is the z axis
+        xy = np.concatenate([centre - offset, centre + offset], axis=1)[:, [0, 1, 3, 4]].tolist()
         cols = self._cull_cols
         cols[:] = False
-        for g, r in enumerate(self._cull_radius):
-            (x1, y1), (x2, y2) = xy[g], xy[g + ng]
+        for (x1, y1, x2, y2), r in zip(xy, self._cull_radius):
             dist = _origin_segment_distance(x1, y1, x2, y2)
             if dist <= r:
                 return np.arange(len(self._dirs_lidar))

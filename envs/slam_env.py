@@ -363,9 +363,8 @@ class SlamEnv(gym.Env):
         if not self._ped_mocap:
             return
         xy, yaw = self.pedestrians.poses(t)
-        for mocap, p, a in zip(self._ped_mocap, xy, yaw):
-            self.data.mocap_pos[mocap, :2] = p
-            self.data.mocap_quat[mocap] = yaw_quat(a)
+        self.data.mocap_pos[self._ped_mocap, :2] = xy
+        self.data.mocap_quat[self._ped_mocap] = [yaw_quat(a) for a in yaw]
 
     # --- helpers for users --------------------------------------------------------------------
     def lidar_points(self, ranges: np.ndarray):
