@@ -246,6 +246,7 @@ class NavigateEnv(gym.Env):
         self._dirs_lidar = dirs.reshape(-1, 3)  # (R*360, 3) in the lidar frame
         self._n_rings = len(rings)
         self._rays = np.empty((len(self._dirs_lidar), 6), dtype=np.float32)
+        self._noise_draw = np.empty(len(self._dirs_lidar))
         self._ring_start = 360 * np.arange(len(rings))[:, None]  # ray index of column 0, per ring
         self._cull_cols = np.zeros(360, dtype=bool)
         caster = self.sim.lidar.dynamic
@@ -423,8 +424,10 @@ class NavigateEnv(gym.Env):
                 )[0]
                 t[rays] = np.minimum(t[rays], people.astype(np.float32))
         r_min, r_max, noise = self._range_limits
-        if noise > 0:
-            t += self.np_random.normal(0.0, noise, t.shape).astype(np.float32)
+        if noise > 0:  # normal(0, noise) is noise * standard_normal: the same draws and values
+            draw = self.np_random.standard_normal(out=self._noise_draw)
+            draw *= noise
+            t += draw.astype(np.float32)
         ray = self._rays
         z = ray[:, 2] + t * ray[:, 5]
         keep = (t >= r_min) & (t <= r_max) & (z >= 0.05) & (z <= 1.3)
