@@ -278,7 +278,7 @@ class NavigateEnv(gym.Env):
             self.frontend.reset(self._frontend_spec)
             self._odom_base = np.asarray(self.frontend.update(sim_obs, info["time"]), float)
         self._dist = self._true_distance(self._T0)
-        obs, est = self._observe(self._T0, np.zeros(2))
+        obs, est = self._observe(self._T0, (0.0, 0.0))
         return obs, self._info(self._T0, est, False, None)
 
     def _draw_task(self, rng: np.random.Generator):
@@ -346,9 +346,12 @@ class NavigateEnv(gym.Env):
         moved = T[:2, 3] - xy0
         self._path += math.sqrt(moved.dot(moved))  # np.linalg.norm's sum, without its overhead
         wheels = sim_obs["wheels"]
-        dw = (wheels - self._wheels) * C.WHEEL_RADIUS / C.LIDAR_PERIOD  # wheel rim speeds, m/s
+        (l1, r1), (l0, r0) = wheels.tolist(), self._wheels.tolist()
         self._wheels = wheels
-        vel = np.array([0.5 * (dw[0] + dw[1]), (dw[1] - dw[0]) / C.WHEEL_BASE])
+        # wheel rim speeds (m/s), then base_link's linear and angular velocity
+        dl = (l1 - l0) * C.WHEEL_RADIUS / C.LIDAR_PERIOD
+        dr = (r1 - r0) * C.WHEEL_RADIUS / C.LIDAR_PERIOD
+        vel = (0.5 * (dl + dr), (dr - dl) / C.WHEEL_BASE)
         if self.frontend is not None:
             self._odom_base = np.asarray(self.frontend.update(sim_obs, float(d.time)), float)
         obs, est = self._observe(T, vel)
@@ -393,7 +396,7 @@ class NavigateEnv(gym.Env):
             return T
         return self._T0 @ self._odom_base
 
-    def _observe(self, T: np.ndarray, vel: np.ndarray):
+    def _observe(self, T: np.ndarray, vel: tuple[float, float]):
         est = self._estimate(T)
         rel = est[:2, :2].T @ (self.goal - est[:2, 3])
         dist = float(np.hypot(*rel))
@@ -403,7 +406,8 @@ class NavigateEnv(gym.Env):
         obs[360] = dist / self.scan_range
         obs[361] = math.cos(bearing)
         obs[362] = math.sin(bearing)
-        obs[363:365] = vel / self.speed_scale
+        obs[363] = vel[0] / self._speed[0]
+        obs[364] = vel[1] / self._speed[1]
         return obs, est
 
     def _scan(self, T: np.ndarray) -> np.ndarray:
