@@ -95,15 +95,18 @@ class NavigateEnv(gym.Env):
     ``collision``, ``collision_with`` (geom name or None), ``path_length_m`` (ground-truth
     metres driven this episode), ``pose_estimate`` (4×4 world<-base_link the observation used).
 
-    **Speed** (``benchmarks/bench_navigate.py``; idle core): the 20 physics substeps cost
-    ~0.3 ms per step and the 4 × 360 = 1,440-ray Embree cast ~0.2 ms (0.25 ms with its
-    reduction); contacts, transforms and the observation ~0.1 ms; 6-7x cheaper than a SlamEnv
-    step in the same run. 1,440 rays are 1/20 of the full scan; the
-    physics is not reduced (fewer substeps or a longer timestep would change the robot's
-    dynamics, which SlamEnv's 5 ms step was validated with). The scan is cast at the step's end
-    pose (no motion distortion, unlike SlamEnv's spinning scan). In Dynamic the pedestrians, which
-    are kinematic and collide with nothing, are placed once per step at its end time (where the
-    scan and the collision test see them) and cast with MuJoCo's ray functions.
+    **Speed** (``benchmarks/bench_navigate.py``, one core): the 20 physics substeps cost
+    ~0.3 ms per step at rest and ~0.55-0.65 ms while the robot follows random commands (the
+    solver iterates more while it accelerates); the 4 × 360 = 1,440-ray Embree cast ~0.2 ms;
+    the rest of a step (scan reduction and noise, contacts, transforms, observation, info)
+    ~0.15-0.2 ms, and in Dynamic ~0.1 ms more for the people; 6-7x cheaper than a SlamEnv step in
+    the same run. 1,440 rays are 1/20 of the full scan; the physics is not reduced (fewer
+    substeps or a longer timestep would change the robot's dynamics, which SlamEnv's 5 ms step
+    was validated with). The scan is cast at the step's end pose (no motion distortion, unlike
+    SlamEnv's spinning scan). In Dynamic the pedestrians, which are kinematic and collide with
+    nothing, are placed once per step at its end time (where the scan and the collision test
+    see them) and cast with MuJoCo's ray functions, only on the 1° columns whose half-plane
+    their bounds reach (a conservative cull: the scan is the same as casting every ray).
 
     **Reset options**: ``start_pose`` (x m, y m, yaw rad) and ``goal`` (x m, y m) replace the
     drawn ones (world frame; not checked against free space).
