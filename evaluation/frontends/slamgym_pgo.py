@@ -31,7 +31,13 @@ never. Keyframes are also made on the wheels' motion. The Huber kernel that tame
 down-weights the wheels where the LiDAR odometry is the one that is wrong: KISS-ICP stalls for
 its first ~5 s at the SymmetricCorridor start (1.6 m reported for 4.3 m driven), and that is
 only partly corrected. Measured on one recorded SymmetricCorridor lap (kiss-icp ATE 0.356 m):
-``off`` 0.356, ``always`` 0.334, ``always`` with wheel sigmas 0.002 + 0.002/m 0.302 m.
+``off`` 0.356, ``always`` 0.334, ``always`` with wheel sigmas 0.002 + 0.002/m 0.302 m. On one
+recorded Static and one Slippery lap ``always`` costs more than it gives (ATE 0.081 / 0.085 m
+against kiss-icp's 0.059 / 0.052; ``off`` and ``degenerate`` 0.059 / 0.052), so the default is
+``degenerate``. The corridor's submaps are not degenerate by the normals test (ratio 0.29-0.42 at
+the start: door frames and corners), so it does not catch that stall either; the stall is
+KISS-ICP's: with the floor points cropped it goes away (0.08 m ATE over the first 40 s, against
+0.65), but then z drifts 1 m in a lap, so the crop is not used.
 
 Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
 Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
@@ -99,7 +105,7 @@ class SlamgymPgo(Frontend):
         odom_sigma_r_per_m: float = 0.002,
         loop_sigma_t: float = 0.05,
         loop_sigma_r: float = 0.005,
-        wheel: str = "always",
+        wheel: str = "degenerate",
         degenerate_ratio: float = 0.15,
         wheel_sigma_t0: float = 0.005,
         wheel_sigma_t_per_m: float = 0.01,

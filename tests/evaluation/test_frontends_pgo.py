@@ -19,7 +19,7 @@ def test_registry_config_and_bad_arguments():
     cfg = json.loads(json.dumps(fe.config()))
     assert cfg["name"] == "slamgym-pgo" and cfg["odometry"] == "kiss-icp"
     assert cfg["odometry_config"]["name"] == "kiss-icp"
-    assert cfg["wheel"] == "always" and cfg["keyframe_distance"] == 1.5
+    assert cfg["wheel"] == "degenerate" and cfg["keyframe_distance"] == 1.5
     assert make_frontend("slamgym-pgo", odometry="wheel").config()["odometry"] == "wheel"
     with pytest.raises(ValueError, match="unknown front-end 'nope'"):
         make_frontend("slamgym-pgo", odometry="nope")
