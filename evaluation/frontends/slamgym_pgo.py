@@ -39,6 +39,13 @@ the start: door frames and corners), so it does not catch that stall either; the
 KISS-ICP's: with the floor points cropped it goes away (0.08 m ATE over the first 40 s, against
 0.65), but then z drifts 1 m in a lap, so the crop is not used.
 
+Attitude factors (``attitude="imu"``): at each keyframe the IMU's own attitude estimate (its
+orientation output, the gyro pulled towards gravity by its on-board filter; only its "up"
+direction is used, never its yaw) gives the keyframe's roll and pitch, ``attitude_sigma_deg``,
+Huber-robust. KISS-ICP has no gravity: on the flat Static floor it pitches by ~1 deg on a 31 m
+straight (z 0.64 m off by then), and the SE(3) alignment of the ATE turns that into ~0.5 m at the
+start. ``"off"`` drops them (e.g. for observations without ``imu``).
+
 Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
 Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
 """
@@ -62,8 +69,11 @@ from slamgym.evaluation.frontends.pgo.keyframes import (
 )
 from slamgym.evaluation.frontends.pgo.scan_context import ScanContext, ScanContextDatabase
 from slamgym.evaluation.frontends.pgo.verification import Checks, agrees, cloud, verify, yaw_of
+from slamgym.transforms import quat_to_mat
 
 WHEEL_MODES = ("off", "degenerate", "always")
+ATTITUDE_MODES = ("off", "imu")
+_UP = np.array([0.0, 0.0, 1.0])
 
 
 def _wrap(a: float) -> float:
@@ -110,6 +120,8 @@ class SlamgymPgo(Frontend):
         wheel_sigma_t0: float = 0.005,
         wheel_sigma_t_per_m: float = 0.01,
         wheel_sigma_yaw: float = 0.05,
+        attitude: str = "imu",
+        attitude_sigma_deg: float = 0.3,
         checks: Checks | None = None,
     ) -> None:
         if isinstance(odometry, str):
@@ -128,6 +140,7 @@ class SlamgymPgo(Frontend):
             ("max_search_radius", max_search_radius),
             ("loop_sigma_t", loop_sigma_t),
             ("loop_sigma_r", loop_sigma_r),
+            ("attitude_sigma_deg", attitude_sigma_deg),
         ):
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{key} = {value!r}; expected a positive number")
@@ -159,7 +172,13 @@ class SlamgymPgo(Frontend):
             "wheel_sigma_t0": float(wheel_sigma_t0),
             "wheel_sigma_t_per_m": float(wheel_sigma_t_per_m),
             "wheel_sigma_yaw": float(wheel_sigma_yaw),
+            "attitude": str(attitude),
+            "attitude_sigma_deg": float(attitude_sigma_deg),
         }
+        if attitude not in ATTITUDE_MODES:
+            raise ValueError(
+                f"attitude = {attitude!r}; expected one of {', '.join(ATTITUDE_MODES)}"
+            )
         self.checks = checks or Checks()
         self.policy = KeyframePolicy(keyframe_distance, math.radians(keyframe_angle_deg))
         self.scan_context = ScanContext()
@@ -182,6 +201,12 @@ class SlamgymPgo(Frontend):
             self.wheel.reset(spec)
         self._wheel_pose = np.eye(4)
         self._T_bl = np.asarray(spec.extrinsics["lidar"], dtype=float)  # base_link<-lidar
+        if self.params["attitude"] == "imu":
+            if "imu" not in spec.extrinsics:
+                raise KeyError("slamgym-pgo with attitude='imu' needs the IMU's extrinsic")
+            self._R_bi = np.asarray(spec.extrinsics["imu"], dtype=float)[:3, :3]  # base<-imu
+        self._up: np.ndarray | None = None  # the IMU's "up", in base_link
+        self._up_odom: np.ndarray | None = None  # "up" in the odom frame (from keyframe 0)
         p = self.params
         self.buffer = SubmapBuffer(p["submap_scans"], p["submap_voxel"], p["submap_range"])
         self.graph = PoseGraph()
@@ -206,6 +231,7 @@ class SlamgymPgo(Frontend):
                 "held",
                 "accepted",
                 "wheel",
+                "attitude",
             ),
             0,
         )
@@ -214,6 +240,8 @@ class SlamgymPgo(Frontend):
         if self.spec is None:
             raise RuntimeError("SlamgymPgo.update() before reset(spec)")
         odom = np.asarray(self.odometry.update(obs, time), dtype=float)
+        if self.params["attitude"] == "imu":
+            self._up = self._imu_up(obs)
         if self.wheel is not None:
             self._wheel_pose = self.wheel.update(obs, time)
         points, times, _ = self.spec.lidar_points(obs["lidar"])
@@ -264,6 +292,16 @@ class SlamgymPgo(Frontend):
         return np.array([kf.stamp for kf in self.keyframes]), self.graph.poses()
 
     # --- internals -----------------------------------------------------------------------
+    def _imu_up(self, obs: dict[str, Any]) -> np.ndarray:
+        """The IMU attitude's "up" direction in base_link (its latest sample)."""
+        if "imu" not in obs:
+            raise KeyError("slamgym-pgo with attitude='imu' needs obs['imu'] (or attitude='off')")
+        imu = np.asarray(obs["imu"], dtype=float)
+        if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
+            raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
+        R_wi = quat_to_mat(imu[-1, 6:10])  # world<-imu, the IMU's own estimate
+        return self._R_bi @ (R_wi.T @ _UP)
+
     def _output(self, odom: np.ndarray) -> np.ndarray:
         if self.keyframes:
             kf = self.keyframes[-1]
@@ -298,6 +336,13 @@ class SlamgymPgo(Frontend):
                 extra.append((k - 1, rel, sig, True))
                 self.stats["wheel"] += 1
             self.graph.add_next(np.linalg.inv(last.odom) @ odom, info, extra)
+        if self._up is not None:
+            if k == 0:  # the odom frame is keyframe 0's base_link
+                self._up_odom = self.graph.pose(0)[:3, :3] @ self._up
+            else:
+                sigma = math.radians(p["attitude_sigma_deg"])
+                self.graph.add_attitude(k, self._up_odom, self._up, sigma)
+                self.stats["attitude"] += 1
         kf = Keyframe(k, float(time), odom.copy(), points, self._path)
         kf.extra.update(wheel=self._wheel_pose.copy(), ratio=ratio)
         self.keyframes.append(kf)

@@ -56,8 +56,9 @@ def test_static_episode_scores_closures():
     the record carries the closure counts."""
     env = gym.make("slamgym/Static-v0", laps=0.1, max_episode_steps=150)
     fes = {
-        "slamgym-pgo": make_frontend("slamgym-pgo", wheel="off"),
+        "slamgym-pgo": make_frontend("slamgym-pgo", wheel="off", attitude="off"),
         "kiss-icp": make_frontend("kiss-icp"),
+        "pgo-imu": make_frontend("slamgym-pgo", wheel="off"),
     }
     env = SlamEvaluation(env, fes)
     obs, info = env.reset(seed=0)
@@ -73,5 +74,12 @@ def test_static_episode_scores_closures():
     # the same kiss-icp inside: with no closure the graph reproduces it
     np.testing.assert_allclose(est["slamgym-pgo"].poses, est["kiss-icp"].poses, atol=1e-6)
     assert fes["slamgym-pgo"].stats["keyframes"] >= 4  # every 1.5 m
+    # the IMU's gravity holds the flat floor's pitch, which KISS-ICP lets drift
+    imu = fes["pgo-imu"].stats
+    assert imu["attitude"] == imu["keyframes"] - 1
+    pitch = {k: np.degrees(np.arcsin(-est[k].poses[:, 2, 0])) for k in ("kiss-icp", "pgo-imu")}
+    worst = {k: np.abs(v).max() for k, v in pitch.items()}
+    assert worst["kiss-icp"] > 1.0  # measured 1.51 deg on this level floor
+    assert worst["pgo-imu"] < 0.5 * worst["kiss-icp"]  # measured 0.47 deg
     assert record["ate_m"] < 0.5
     assert isinstance(FrontendSpec.from_env(env), FrontendSpec)

@@ -1,9 +1,10 @@
 """The pose graph: one Pose3 variable per keyframe (odom<-base_link), solved by GTSAM's iSAM2.
 
 Factors: a prior that pins keyframe 0 (the odom frame is the start pose), relative-pose
-(between) factors from odometry between consecutive keyframes, optional wheel factors, and loop
-closure factors wrapped in a robust (Huber) kernel, so one closure that slipped through the
-checks is down-weighted instead of bending the whole graph.
+(between) factors from odometry between consecutive keyframes, optional wheel factors, optional
+attitude (gravity-direction) factors on roll and pitch, and loop closure factors wrapped in a
+robust (Huber) kernel, so one closure that slipped through the checks is down-weighted instead of
+bending the whole graph.
 
 GTSAM's Pose3 tangent order is (rotation xyz, translation xyz); all sigmas here follow it.
 iSAM2 relinearises only what a new factor touches, so an odometry factor costs ~1 ms; after a
@@ -104,6 +105,29 @@ class PoseGraph:
         self.isam.update(graph, values)
         for _ in range(self.loop_iterations):
             self.isam.update()
+        self._refresh()
+
+    def add_attitude(self, k: int, n_ref, b_measured, sigma: float) -> None:
+        """Tilt of keyframe ``k``: its rotation should take the body-frame direction
+        ``b_measured`` onto the odom-frame ``n_ref`` (3-vectors, e.g. "up" from an IMU's gravity
+        estimate). Fixes roll and pitch, not yaw; ``sigma`` in rad, Huber-robust."""
+        self._check(k)
+        if not (np.isfinite(sigma) and sigma > 0):
+            raise GraphError(f"sigma = {sigma!r}; expected a positive angle in rad")
+        gt = self._gtsam
+        n, b = (np.asarray(v, dtype=float).reshape(3) for v in (n_ref, b_measured))
+        if (
+            not (np.all(np.isfinite(n)) and np.all(np.isfinite(b)))
+            or min(np.linalg.norm(n), np.linalg.norm(b)) < 1e-9
+        ):
+            raise GraphError(f"attitude directions {n!r}, {b!r}; expected finite non-zero vectors")
+        model = gt.noiseModel.Robust.Create(
+            gt.noiseModel.mEstimator.Huber.Create(self.huber_k),
+            gt.noiseModel.Isotropic.Sigma(2, float(sigma)),
+        )
+        graph, values = self._pending()
+        graph.add(gt.AttitudeFactorPose3(int(k), gt.Unit3(n), model, gt.Unit3(b)))
+        self.isam.update(graph, values)
         self._refresh()
 
     def pose(self, k: int) -> np.ndarray:

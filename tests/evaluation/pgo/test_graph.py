@@ -84,3 +84,43 @@ def test_bad_calls_are_named():
         g.add_next(np.eye(4), [0.1] * 5)
     with pytest.raises(GraphError, match="keyframe 7"):
         g.add_loop(0, 7, np.eye(4), LOOP)
+
+
+def _pitch(a):
+    T = np.eye(4)
+    T[[0, 0, 2, 2], [0, 2, 0, 2]] = [math.cos(a), math.sin(a), -math.sin(a), math.cos(a)]
+    return T
+
+
+def test_attitude_factors_hold_a_pitch_drift_level():
+    """Odometry that pitches 0.1 deg per 1.5 m step on a level straight climbs 1.1 m in 30
+    steps; gravity-direction factors keep roll and pitch, and so z, where they belong."""
+    truth = [np.eye(4)]
+    for _ in range(30):
+        step = np.eye(4)
+        step[0, 3] = 1.5
+        truth.append(truth[-1] @ step)
+    errors = {}
+    for attitude in (False, True):
+        g = PoseGraph()
+        g.add_first(truth[0])
+        for k in range(1, len(truth)):
+            g.add_next(np.linalg.inv(truth[k - 1]) @ truth[k] @ _pitch(math.radians(-0.1)), ODO)
+            if attitude:
+                g.add_attitude(k, [0, 0, 1], [0, 0, 1], math.radians(0.1))
+        errors[attitude] = abs(g.pose(30)[2, 3])
+    assert errors[False] > 0.5  # measured 1.14 m
+    assert errors[True] < 0.1 * errors[False]
+    pitch = math.degrees(math.asin(-g.pose(30)[2, 0]))
+    assert abs(pitch) < 0.3  # measured 0.003 deg, against 3 deg without
+
+
+def test_bad_attitude_calls_are_named():
+    g = PoseGraph()
+    g.add_first(np.eye(4))
+    with pytest.raises(GraphError, match="keyframe 3"):
+        g.add_attitude(3, [0, 0, 1], [0, 0, 1], 0.01)
+    with pytest.raises(GraphError, match="sigma = 0.0"):
+        g.add_attitude(0, [0, 0, 1], [0, 0, 1], 0.0)
+    with pytest.raises(GraphError, match="non-zero"):
+        g.add_attitude(0, [0, 0, 0], [0, 0, 1], 0.01)

@@ -33,7 +33,7 @@ class SimulatedOdometry(Frontend):
 
 def _run(world, truth, odometry, **cast_kw):
     spec = FrontendSpec.nominal({"lidar": world.T_BL}, world.points_of)
-    fe = SlamgymPgo(odometry=SimulatedOdometry(), wheel="off")
+    fe = SlamgymPgo(odometry=SimulatedOdometry(), wheel="off", attitude="off")
     fe.reset(spec)
     rng = np.random.default_rng(0)
     start = np.linalg.inv(odometry[0])
