@@ -24,6 +24,9 @@ from kiss_icp.config import load_config
 from kiss_icp.kiss_icp import KissICP
 
 from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.wheel import WheelOdometry
+
+PREDICTIONS = ("constant-velocity", "wheel")
 
 
 class KissIcpFrontend(Frontend):
@@ -40,6 +43,17 @@ class KissIcpFrontend(Frontend):
     straight, ATE 0.47 m over the lap at 0.5 m); 0.75-1.5 m voxels thin those rings out (ATE
     0.06-0.07 m, RTE(10 m) 0.4-0.6 %). 1 m is also kiss-icp's own default for a 100 m sensor.
     A 40 m crop measured better than 30, 50 or 100 m (RTE(10 m) 0.41 against 0.96, 0.64, 0.70 %).
+
+    Two options, off by default (the benchmark's ``kiss-icp`` is the package as it is):
+    ``prediction="wheel"`` replaces KISS-ICP's constant-velocity motion (used both to deskew the
+    scan and as ICP's initial guess) by the encoders' motion over the revolution;
+    ``crop_below`` (m, base_link z) drops the points below that height before registration.
+    Both target one failure, measured on a recorded SymmetricCorridor lap: the robot starts from
+    rest, and the rings the VLP-16 draws on the flat floor move with it, so ICP finds "standing
+    still" (0.95 m reported for the first 3.7 m) until the corridor's far end comes into range.
+    The wheel guess alone does not cure it (ICP pulls back); with the floor cropped too it goes
+    (0.08 m ATE over the first 40 s, against 0.65 m), but then nothing holds z, which drifts 1 m
+    in a lap, so the crop needs a z / tilt reference (slamgym-pgo's IMU attitude factors).
     """
 
     name = "kiss-icp"
@@ -52,7 +66,17 @@ class KissIcpFrontend(Frontend):
         deskew: bool = True,
         max_points_per_voxel: int = 20,
         max_num_threads: int = 1,
+        prediction: str = "constant-velocity",
+        crop_below: float | None = None,
     ) -> None:
+        if prediction not in PREDICTIONS:
+            raise ValueError(
+                f"prediction = {prediction!r}; expected one of {', '.join(PREDICTIONS)}"
+            )
+        if crop_below is not None and not np.isfinite(crop_below):
+            raise ValueError(f"crop_below = {crop_below!r}; expected a height in m or None")
+        self.prediction = prediction
+        self.crop_below = None if crop_below is None else float(crop_below)
         cfg = load_config(None)
         cfg.data.max_range = float(max_range)
         cfg.data.min_range = float(min_range)
@@ -71,13 +95,26 @@ class KissIcpFrontend(Frontend):
         self._T_bl = np.asarray(spec.extrinsics["lidar"], dtype=float)  # base_link<-lidar
         self._T_bl_inv = np.linalg.inv(self._T_bl)
         self._pose = np.eye(4)
+        self._wheel = None
+        if self.prediction == "wheel":
+            self._wheel = WheelOdometry()
+            self._wheel.reset(spec)
+            self._wheel_prev = np.eye(4)
 
     def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
         if self.odometry is None:
             raise RuntimeError("KissIcpFrontend.update() before reset(spec)")
+        if self._wheel is not None:
+            wheel_prev, self._wheel_prev = self._wheel_prev, self._wheel.update(obs, time).copy()
         points, times, _ = self.spec.lidar_points(obs["lidar"])
         if len(points) == 0:  # the reset observation has no revolution yet
             return self._pose.copy()
+        if self.crop_below is not None:
+            keep = points @ self._T_bl[2, :3] + self._T_bl[2, 3] >= self.crop_below
+            points, times = points[keep], times[keep]
+        if self._wheel is not None:  # the encoders' motion over this revolution, lidar frame
+            step = np.linalg.inv(wheel_prev) @ self._wheel_prev
+            self.odometry.last_delta = self._T_bl_inv @ step @ self._T_bl
         self.odometry.register_frame(points, times / self.spec.lidar_period)
         self._pose = self._T_bl @ self.odometry.last_pose @ self._T_bl_inv
         return self._pose.copy()
@@ -85,6 +122,8 @@ class KissIcpFrontend(Frontend):
     def config(self) -> dict[str, Any]:
         out = {"name": self.name, "kiss_icp": self._cfg.model_dump()}
         out["kiss_icp"].pop("out_dir", None)  # the package's own CLI output folder, unused
+        out["prediction"] = self.prediction
+        out["crop_below"] = self.crop_below
         out["timestamps"] = "per-point firing time / lidar period (kiss-icp normalises to [0, 1])"
         if self.spec is not None:
             out["extrinsic_base_link_lidar"] = self._T_bl.tolist()

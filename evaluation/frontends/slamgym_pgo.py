@@ -93,6 +93,7 @@ class SlamgymPgo(Frontend):
     def __init__(
         self,
         odometry: str | Frontend = "kiss-icp",
+        odometry_options: dict[str, Any] | None = None,
         keyframe_distance: float = 1.5,
         keyframe_angle_deg: float = 15.0,
         submap_scans: int = 5,
@@ -128,7 +129,9 @@ class SlamgymPgo(Frontend):
             from slamgym.evaluation.frontends import make_frontend
 
             self.odometry_name = odometry
-            self.odometry = make_frontend(odometry)
+            self.odometry = make_frontend(odometry, **(odometry_options or {}))
+        elif odometry_options:
+            raise ValueError("odometry_options need a front-end name, not a Frontend instance")
         elif isinstance(odometry, Frontend):
             self.odometry_name = getattr(odometry, "name", type(odometry).__name__)
             self.odometry = odometry

@@ -173,3 +173,39 @@ def test_static_90s_beats_wheel_heading(static_run):
     kiss_yaw = _wrap_deg(_yaw(est) - _yaw(truth))
     wheel_yaw = _wrap_deg(_yaw(wheel) - _yaw(truth))
     assert kiss_yaw < 1.0 and kiss_yaw < wheel_yaw  # measured 0.34 vs 1.29 deg
+
+
+def test_bad_options_are_named():
+    with pytest.raises(ValueError, match="prediction = 'imu'"):
+        make_frontend("kiss-icp", prediction="imu")
+    with pytest.raises(ValueError, match="crop_below = nan"):
+        make_frontend("kiss-icp", crop_below=float("nan"))
+    cfg = make_frontend("kiss-icp", prediction="wheel", crop_below=0.15).config()
+    assert cfg["prediction"] == "wheel" and cfg["crop_below"] == 0.15
+
+
+def test_corridor_start_stall_and_its_cure():
+    """SymmetricCorridor's first 4 s from rest: plain KISS-ICP locks onto the floor rings that
+    move with the robot and reports far too little motion; the encoders' guess with the floor
+    cropped follows the robot."""
+    env = gym.make("slamgym/SymmetricCorridor-v0", max_episode_steps=40)
+    obs, info = env.reset(seed=0)
+    spec = FrontendSpec.from_env(env)
+    driver = RouteFollower(env.unwrapped)
+    fes = {
+        "plain": make_frontend("kiss-icp"),
+        "cured": make_frontend("kiss-icp", prediction="wheel", crop_below=0.15),
+    }
+    for fe in fes.values():
+        fe.reset(spec)
+    T0 = np.linalg.inv(info["ground_truth"]["pose"])
+    done = False
+    while not done:
+        obs, _, term, trunc, info = env.step(driver.act(obs, info))
+        done = term or trunc
+        est = {k: fe.update(obs, info["time"]) for k, fe in fes.items()}
+    driven = np.linalg.norm((T0 @ info["ground_truth"]["pose"])[:2, 3])
+    reported = {k: np.linalg.norm(T[:2, 3]) for k, T in est.items()}
+    assert driven > 2.5  # measured 2.92 m
+    assert reported["plain"] < 0.5 * driven  # measured 0.28 m
+    assert abs(reported["cured"] - driven) < 0.1 * driven  # measured 2.74 m
