@@ -2,7 +2,9 @@
 seed's chapter 5 names).
 
 Per observation the odometry front-end (a registry name, ``kiss-icp`` by default, or a
-:class:`Frontend`) gives odom<-base_link; the scan is deskewed with that motion and buffered.
+:class:`Frontend`; ``odometry_options`` are its keyword arguments, by default for ``kiss-icp``
+the encoders' motion guess and the floor cropped below 0.15 m, ``{}`` for the plain one) gives
+odom<-base_link; the scan is deskewed with that motion and buffered.
 Every ``keyframe_distance`` m / ``keyframe_angle`` of odometry motion a keyframe is made: a
 pose-graph node linked to the previous one by the odometry's relative pose, with a submap (the
 last few scans in its base_link), a Scan Context descriptor and an ICP-ready cloud.
@@ -73,6 +75,9 @@ from slamgym.transforms import quat_to_mat
 
 WHEEL_MODES = ("off", "degenerate", "always")
 ATTITUDE_MODES = ("off", "imu")
+# KISS-ICP as pgo's odometry: the encoders' guess and no floor (its corridor-start stall, see
+# KissIcpFrontend); the attitude factors hold the tilt and z the floor no longer does
+DEFAULT_ODOMETRY_OPTIONS = {"kiss-icp": {"prediction": "wheel", "crop_below": 0.15}}
 _UP = np.array([0.0, 0.0, 1.0])
 
 
@@ -128,8 +133,10 @@ class SlamgymPgo(Frontend):
         if isinstance(odometry, str):
             from slamgym.evaluation.frontends import make_frontend
 
+            if odometry_options is None:
+                odometry_options = DEFAULT_ODOMETRY_OPTIONS.get(odometry, {})
             self.odometry_name = odometry
-            self.odometry = make_frontend(odometry, **(odometry_options or {}))
+            self.odometry = make_frontend(odometry, **odometry_options)
         elif odometry_options:
             raise ValueError("odometry_options need a front-end name, not a Frontend instance")
         elif isinstance(odometry, Frontend):

@@ -19,6 +19,8 @@ def test_registry_config_and_bad_arguments():
     cfg = json.loads(json.dumps(fe.config()))
     assert cfg["name"] == "slamgym-pgo" and cfg["odometry"] == "kiss-icp"
     assert cfg["odometry_config"]["name"] == "kiss-icp"
+    assert cfg["odometry_config"]["prediction"] == "wheel"
+    assert cfg["odometry_config"]["crop_below"] == 0.15
     assert cfg["wheel"] == "degenerate" and cfg["keyframe_distance"] == 1.5
     assert make_frontend("slamgym-pgo", odometry="wheel").config()["odometry"] == "wheel"
     with pytest.raises(ValueError, match="unknown front-end 'nope'"):
@@ -56,9 +58,11 @@ def test_static_episode_scores_closures():
     the record carries the closure counts."""
     env = gym.make("slamgym/Static-v0", laps=0.1, max_episode_steps=150)
     fes = {
-        "slamgym-pgo": make_frontend("slamgym-pgo", wheel="off", attitude="off"),
+        "slamgym-pgo": make_frontend(
+            "slamgym-pgo", wheel="off", attitude="off", odometry_options={}
+        ),
         "kiss-icp": make_frontend("kiss-icp"),
-        "pgo-imu": make_frontend("slamgym-pgo", wheel="off"),
+        "pgo-imu": make_frontend("slamgym-pgo", wheel="off", odometry_options={}),
     }
     env = SlamEvaluation(env, fes)
     obs, info = env.reset(seed=0)
