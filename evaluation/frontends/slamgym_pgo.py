@@ -48,6 +48,13 @@ Huber-robust. KISS-ICP has no gravity: on the flat Static floor it pitches by ~1
 straight (z 0.64 m off by then), and the SE(3) alignment of the ATE turns that into ~0.5 m at the
 start. ``"off"`` drops them (e.g. for observations without ``imu``).
 
+Ground motion (``ground=True``): each odometry factor's vertical translation is replaced by
+:func:`.pgo.keyframes.ground_motion`'s, the rise of the chord a wheeled robot drives along its
+heading (0 on a level floor, the climb on a ramp), with sigma ``ground_sigma_z0`` +
+``ground_sigma_z_per_m`` x step. With the floor cropped from its odometry's scans nothing else
+holds z: over two Static laps z then wanders by up to 0.38 m (ATE 0.120 m against KISS-ICP's
+0.049, whose z error is a rigid tilt the SE(3) alignment removes).
+
 Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
 Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
 """
@@ -66,6 +73,7 @@ from slamgym.evaluation.frontends.pgo.keyframes import (
     KeyframePolicy,
     SubmapBuffer,
     deskew,
+    ground_motion,
     moved,
     weak_direction,
 )
@@ -128,6 +136,9 @@ class SlamgymPgo(Frontend):
         wheel_sigma_yaw: float = 0.05,
         attitude: str = "imu",
         attitude_sigma_deg: float = 0.3,
+        ground: bool = True,
+        ground_sigma_z0: float = 0.002,
+        ground_sigma_z_per_m: float = 0.005,
         checks: Checks | None = None,
     ) -> None:
         if isinstance(odometry, str):
@@ -151,6 +162,7 @@ class SlamgymPgo(Frontend):
             ("loop_sigma_t", loop_sigma_t),
             ("loop_sigma_r", loop_sigma_r),
             ("attitude_sigma_deg", attitude_sigma_deg),
+            ("ground_sigma_z0", ground_sigma_z0),
         ):
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{key} = {value!r}; expected a positive number")
@@ -184,6 +196,9 @@ class SlamgymPgo(Frontend):
             "wheel_sigma_yaw": float(wheel_sigma_yaw),
             "attitude": str(attitude),
             "attitude_sigma_deg": float(attitude_sigma_deg),
+            "ground": bool(ground),
+            "ground_sigma_z0": float(ground_sigma_z0),
+            "ground_sigma_z_per_m": float(ground_sigma_z_per_m),
         }
         if attitude not in ATTITUDE_MODES:
             raise ValueError(
@@ -334,6 +349,11 @@ class SlamgymPgo(Frontend):
             st = p["odom_sigma_t0"] + p["odom_sigma_t_per_m"] * step
             sr = p["odom_sigma_r0"] + p["odom_sigma_r_per_m"] * step
             info = np.diag([sr**-2] * 3 + [st**-2] * 3)
+            relative = np.linalg.inv(last.odom) @ odom
+            if p["ground"]:
+                relative = ground_motion(relative)
+                sz = p["ground_sigma_z0"] + p["ground_sigma_z_per_m"] * step
+                info[5, 5] = sz**-2
             extra = []
             w = min(1.0, ratio / p["degenerate_ratio"])
             if w < 1.0 and weak is not None:
@@ -345,7 +365,7 @@ class SlamgymPgo(Frontend):
                 sig = [1.0, 1.0, p["wheel_sigma_yaw"], sw, sw, 1.0]  # planar: no z/roll/pitch
                 extra.append((k - 1, rel, sig, True))
                 self.stats["wheel"] += 1
-            self.graph.add_next(np.linalg.inv(last.odom) @ odom, info, extra)
+            self.graph.add_next(relative, info, extra)
         if self._up is not None:
             if k == 0:  # the odom frame is keyframe 0's base_link
                 self._up_odom = self.graph.pose(0)[:3, :3] @ self._up

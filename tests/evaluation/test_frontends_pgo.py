@@ -59,7 +59,7 @@ def test_static_episode_scores_closures():
     env = gym.make("slamgym/Static-v0", laps=0.1, max_episode_steps=150)
     fes = {
         "slamgym-pgo": make_frontend(
-            "slamgym-pgo", wheel="off", attitude="off", odometry_options={}
+            "slamgym-pgo", wheel="off", attitude="off", ground=False, odometry_options={}
         ),
         "kiss-icp": make_frontend("kiss-icp"),
         "pgo-imu": make_frontend("slamgym-pgo", wheel="off", odometry_options={}),

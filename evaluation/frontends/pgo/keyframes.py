@@ -124,3 +124,21 @@ def weak_direction(normals: np.ndarray) -> tuple[float, np.ndarray]:
     if total <= 0:
         return 0.0, np.array([1.0, 0.0, 0.0])
     return float(vals[0] / total), np.array([vecs[0, 0], vecs[1, 0], 0.0])
+
+
+def ground_motion(relative: np.ndarray) -> np.ndarray:
+    """A wheeled robot's relative pose with its vertical part rebuilt from its rotation.
+
+    On the ground base_link moves along its own heading, so between two poses it travels the
+    chord of an arc whose heading turns by the relative rotation: direction = the half-way
+    rotation's x axis. ``relative`` (4x4, prev<-new) keeps its rotation and its x / y; its z
+    becomes the chord's rise for the distance travelled along that direction (0 on a level floor,
+    the climb on a ramp). For scan matchers without a floor in view, whose z would only drift."""
+    T = np.array(relative, dtype=float)
+    if T.shape != (4, 4) or not np.all(np.isfinite(T)):
+        raise KeyframeError(f"relative pose of shape {T.shape}; expected a finite 4x4")
+    half = Rotation.from_rotvec(Rotation.from_matrix(T[:3, :3]).as_rotvec() / 2.0)
+    chord = half.apply([1.0, 0.0, 0.0])
+    along = float(T[:2, 3] @ chord[:2]) / max(float(np.hypot(*chord[:2])) ** 2, 1e-12)
+    T[2, 3] = along * chord[2]
+    return T
