@@ -5,12 +5,14 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from slamgym.evaluation.frontends.pgo.keyframes import (
     KeyframeError,
     KeyframePolicy,
     SubmapBuffer,
     deskew,
+    ground_motion,
     moved,
     weak_direction,
 )
@@ -70,3 +72,24 @@ def test_weak_direction_of_a_corridor_and_a_room(world):
     assert abs(abs(weak @ [math.cos(-yaw), math.sin(-yaw), 0.0]) - 1.0) < 0.01  # the axis
     room = world.scan_points_base(world.pose2d(0.0, 0.0, yaw))
     assert weak_direction(np.asarray(cloud(room).normals))[0] > 0.2
+
+
+def test_ground_motion_rebuilds_the_climb_of_an_arc():
+    """1.5 m driven while pitching onto a 15 deg ramp: the chord rises 0.195 m; a scan matcher's
+    0.1 m error in z is replaced by it, x / y and the rotation are kept."""
+    for pitch_deg, rise in ((-15.0, 0.195), (15.0, -0.195), (0.0, 0.0)):
+        T = np.eye(4)
+        for _ in range(500):
+            step = np.eye(4)
+            step[:3, :3] = Rotation.from_euler("y", np.radians(pitch_deg) / 500).as_matrix()
+            step[0, 3] = 1.5 / 500
+            T = T @ step
+        assert T[2, 3] == pytest.approx(rise, abs=1e-3)
+        noisy = T.copy()
+        noisy[2, 3] += 0.1
+        out = ground_motion(noisy)
+        assert out[2, 3] == pytest.approx(T[2, 3], abs=1e-3)
+        np.testing.assert_array_equal(out[:2], noisy[:2])
+        np.testing.assert_array_equal(out[:3, :3], noisy[:3, :3])
+    with pytest.raises(KeyframeError, match="4x4"):
+        ground_motion(np.eye(3))
