@@ -53,7 +53,8 @@ Ground motion (``ground=True``): each odometry factor's vertical translation is 
 heading (0 on a level floor, the climb on a ramp), with sigma ``ground_sigma_z0`` +
 ``ground_sigma_z_per_m`` x step. With the floor cropped from its odometry's scans nothing else
 holds z: over two Static laps z then wanders by up to 0.38 m (ATE 0.120 m against KISS-ICP's
-0.049, whose z error is a rigid tilt the SE(3) alignment removes).
+0.049, whose z error is a rigid tilt the SE(3) alignment removes); with these factors 0.100,
+z still the largest part (RMS 0.097 m, x / y 0.014 / 0.020).
 
 Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
 Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
