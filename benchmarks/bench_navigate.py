@@ -75,13 +75,13 @@ def _parts(scenario: str, n: int = 300) -> dict:
 def _driving_physics_ms(env, n: int) -> float:
     """ms per 20 substeps of ``mj_step`` under random wheel commands (as ``step`` sets them)."""
     from slamgym import constants as C
+    from slamgym.envs.slam_env import wheel_commands
 
     m, d, motors = env.sim.model, env.sim.data, env.sim._motors
     rng = np.random.default_rng(0)
     total = 0.0
     for v, w in rng.uniform(-1.0, 1.0, (n, 2)) * env.speed_scale:
-        half = 0.5 * C.WHEEL_BASE * w
-        d.ctrl[motors] = [(v - half) / C.WHEEL_RADIUS, (v + half) / C.WHEEL_RADIUS]
+        d.ctrl[motors] = wheel_commands(v, w)
         t = time.perf_counter()
         mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
         total += time.perf_counter() - t

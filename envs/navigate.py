@@ -11,8 +11,8 @@ from gymnasium import spaces
 
 from slamgym import constants as C
 from slamgym.envs.free_space import FreeSpace, scenario_free_space
-from slamgym.envs.slam_env import SlamEnv, parse_start_pose
-from slamgym.physics import FATAL_WARNINGS, check_physics
+from slamgym.envs.slam_env import SlamEnv, parse_start_pose, wheel_commands
+from slamgym.physics import check_physics
 
 #: the VLP-16 rings cast for the scan (deg): the four lowest-looking of the sensor's 16; the
 #: upper rings only see what is taller than the sensor (0.96 m), which the lower ones see too
@@ -196,7 +196,6 @@ class NavigateEnv(gym.Env):
         self._is_static = m.geom_group == C.GROUP_STATIC
         self._peds = bool(len(self.sim._ped_mocap))
         self._ped_mocap = np.asarray(self.sim._ped_mocap, dtype=int)
-        self._fatal = np.array([int(w) for w in FATAL_WARNINGS])
         if self._peds:
             self._ped_radius = float(
                 max(
@@ -254,7 +253,6 @@ class NavigateEnv(gym.Env):
         self._cull_cols = np.zeros(360, dtype=bool)
         caster = self.sim.lidar.dynamic
         self._cull_radius = [float(r) + CULL_SLACK for r in caster._radius]
-        self._cull_half_len = caster._half_len[:, None]
         cfg = self.sim.lidar.config
         noise = cfg.range_noise_std if self._scan_noise is None else self._scan_noise
         self._range_limits = (cfg.min_range, cfg.max_range, noise)
@@ -328,21 +326,14 @@ class NavigateEnv(gym.Env):
             sim_obs = sim.step(np.array([v, w], dtype=np.float32))[0]
         else:
             m = sim.model
-            half = 0.5 * C.WHEEL_BASE * w
-            ctrl = d.ctrl
-            ctrl[self._motor_l] = (v - half) / C.WHEEL_RADIUS
-            ctrl[self._motor_r] = (v + half) / C.WHEEL_RADIUS
+            d.ctrl[self._motor_l], d.ctrl[self._motor_r] = wheel_commands(v, w)
             mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
             if self._peds:
                 # People are kinematic and touch nothing (contype 0), so only where they are
                 # when the scan is cast and the collision test runs (the step's end) matters.
                 sim._place_pedestrians(d.time)
                 mujoco.mj_kinematics(m, d)
-            # check_physics's test, with its error raised only when something is wrong
-            if (d.warning.number[self._fatal] > sim._warn0).any() or not (
-                np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()
-            ):
-                check_physics(d, sim._warn0)
+            check_physics(d, sim._warn0)
             sim_obs = {"wheels": sim.encoders.read(d.qpos[sim._wheel_qpos])}
         self._steps += 1
         T = self._pose()
@@ -423,11 +414,12 @@ class NavigateEnv(gym.Env):
         self._rays[:, 3:] = dirs
         t = sim.lidar.static.cast_rays(self._rays)
         if self._peds:
-            rays = self._people_rays(origin, T_lidar[:3, :3])
+            caster = sim.lidar.dynamic
+            snap = caster.snapshot(sim.data)
+            rays = self._people_rays(snap, origin, T_lidar[:3, :3])
             if len(rays):
-                caster = sim.lidar.dynamic
                 people = caster.cast_snapshot(
-                    self._snapshot, origin[None], dirs[rays][None], 2.0 * self.scan_range
+                    snap, origin[None], dirs[rays][None], 2.0 * self.scan_range
                 )[0]
                 t[rays] = np.minimum(t[rays], people.astype(np.float32))
         r_min, r_max, noise = self._range_limits
@@ -442,10 +434,11 @@ class NavigateEnv(gym.Env):
         nearest = horizontal.reshape(self._n_rings, 360).min(axis=0)
         return np.minimum(nearest, self.scan_range) / self.scan_range
 
-    def _people_rays(self, origin: np.ndarray, R: np.ndarray) -> np.ndarray:
+    def _people_rays(self, snap: np.ndarray, origin: np.ndarray, R: np.ndarray) -> np.ndarray:
         """Indices of the scan rays that can hit a pedestrian (conservative), sorted.
 
-        ``origin`` (3,) and ``R`` (3,3) are the lidar's world pose. Each pedestrian geom is
+        ``snap``: the people's :meth:`DynamicCaster.snapshot`; ``origin`` (3,) and ``R`` (3,3)
+        are the lidar's world pose. Each pedestrian geom is
         bounded by a swept sphere (:meth:`DynamicCaster.segment_ends`: a capsule's axis and
         radius r, else the bounding sphere). A ray that hits it passes, seen from above in the
         lidar frame, within r of the axis' projection, so its azimuth lies within
@@ -454,12 +447,9 @@ class NavigateEnv(gym.Env):
         other ray misses every pedestrian, so the scan is the same as casting all rays.
         """
         caster = self.sim.lidar.dynamic
-        snap = self._snapshot = caster.snapshot(self.sim.data)
         ng = len(caster.geom_ids)
-        # segment_ends in the lidar frame: centre -/+ half-length * the geom's z axis
-        centre = (snap[:ng, :3] - origin) @ R
-        offset = (self._cull_half_len * snap[:ng, 5::3]) @ R  # xmat[2::3] is the z axis
-        xy = np.concatenate([centre - offset, centre + offset], axis=1)[:, [0, 1, 3, 4]].tolist()
+        ends = (caster.segment_ends(snap) - origin) @ R  # (2G, 3) in the lidar frame
+        xy = np.concatenate([ends[:ng, :2], ends[ng:, :2]], axis=1).tolist()
         cols = self._cull_cols
         cols[:] = False
         for (x1, y1, x2, y2), r in zip(xy, self._cull_radius):

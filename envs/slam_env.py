@@ -255,8 +255,7 @@ class SlamEnv(gym.Env):
             raise ValueError(f"action {act.tolist()} is not finite; expected (v m/s, omega rad/s)")
         v, w = np.clip(act, self.action_space.low, self.action_space.high)
         m, d = self.model, self.data
-        half = 0.5 * C.WHEEL_BASE * w
-        d.ctrl[self._motors] = [(v - half) / C.WHEEL_RADIUS, (v + half) / C.WHEEL_RADIUS]
+        d.ctrl[self._motors] = wheel_commands(v, w)
 
         t0 = d.time
         wheel0 = d.qpos[self._wheel_qpos].copy()
@@ -400,6 +399,12 @@ class SlamEnv(gym.Env):
         if self._viewer is not None:
             self._viewer.close()
             self._viewer = None
+
+
+def wheel_commands(v: float, w: float) -> tuple[float, float]:
+    """Left and right wheel speeds (rad/s) for base_link's cmd_vel ``v`` (m/s), ``w`` (rad/s)."""
+    half = 0.5 * C.WHEEL_BASE * w
+    return (v - half) / C.WHEEL_RADIUS, (v + half) / C.WHEEL_RADIUS
 
 
 def parse_start_pose(value) -> tuple[float, float, float]:

@@ -26,8 +26,13 @@ class PhysicsError(RuntimeError):
     """The MuJoCo simulation diverged or lost constraints; the episode cannot go on."""
 
 
+_FATAL_INDEX = np.array([int(w) for w in FATAL_WARNINGS])
+
+
 def warning_counts(data: mujoco.MjData) -> np.ndarray:
-    return np.array([data.warning[int(w)].number for w in FATAL_WARNINGS])
+    """How often each of :data:`FATAL_WARNINGS` fired so far (one vectorised read: this runs
+    every env step)."""
+    return data.warning.number[_FATAL_INDEX]
 
 
 def check_physics(data: mujoco.MjData, baseline: np.ndarray) -> None:

@@ -186,7 +186,7 @@ def test_pedestrian_ray_culling_keeps_every_hit():
             origin, R = T[:3, 3], T[:3, :3]
             dirs = env._dirs_lidar @ R.T
             every = caster.cast(env.sim.data, origin, dirs, 2.0 * env.scan_range)
-            cast = env._people_rays(origin, R)
+            cast = env._people_rays(caster.snapshot(env.sim.data), origin, R)
             hit = np.flatnonzero(np.isfinite(every))
             assert np.isin(hit, cast).all(), (seed, np.setdiff1d(hit, cast))
             hits, kept, total = hits + len(hit), kept + len(cast), total + len(dirs)
@@ -196,7 +196,8 @@ def test_pedestrian_ray_culling_keeps_every_hit():
     assert kept < 0.1 * total  # and most rays were not cast at them
     # the sensor inside a person's bound: every ray is cast
     centre = env.sim.data.geom_xpos[caster.geom_ids[0]]
-    assert len(env._people_rays(centre, np.eye(3))) == len(env._dirs_lidar)
+    snap = caster.snapshot(env.sim.data)
+    assert len(env._people_rays(snap, centre, np.eye(3))) == len(env._dirs_lidar)
 
 
 def test_pedestrian_poses_follow_the_loops():
