@@ -277,6 +277,17 @@ def _add_navigation_env(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed (0)")
 
 
+def _add_frontends(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--frontends",
+        type=_frontend_list,
+        default="default",
+        help="comma-separated names, 'default' (the seven benchmark systems: wheel, kiss-icp, "
+        "lidar, lidar-inertial, vineslam, kiss-slam, slamgym-pgo) or 'all' (also the "
+        "vineslam-<prior> variants)",
+    )
+
+
 def _add_scenarios(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--scenarios", type=_scenario_list, default="all", help="comma-separated names or 'all'"
@@ -323,14 +334,7 @@ def build_parser() -> argparse.ArgumentParser:
         "trajectories, the resolved configuration and PNG plots to --out.",
     )
     _add_scenarios(p)
-    p.add_argument(
-        "--frontends",
-        type=_frontend_list,
-        default="default",
-        help="comma-separated names, 'default' (the seven benchmark systems: wheel, kiss-icp, "
-        "lidar, lidar-inertial, vineslam, kiss-slam, slamgym-pgo) or 'all' (also the "
-        "vineslam-<prior> variants)",
-    )
+    _add_frontends(p)
     _add_laps_and_seed(p)
     p.add_argument("--out", default="bench_results", help="output folder (bench_results)")
     p.add_argument(
@@ -429,14 +433,7 @@ def build_parser() -> argparse.ArgumentParser:
         "the front-ends and score them as `slamgym bench` does (Δ = 10 m and 1 m).",
     )
     p.add_argument("bag", help="bag folder written by `slamgym record`")
-    p.add_argument(
-        "--frontends",
-        type=_frontend_list,
-        default="default",
-        help="comma-separated names, 'default' (the seven benchmark systems: wheel, kiss-icp, "
-        "lidar, lidar-inertial, vineslam, kiss-slam, slamgym-pgo) or 'all' (also the "
-        "vineslam-<prior> variants)",
-    )
+    _add_frontends(p)
     p.add_argument("--out", help="also write results.json/.csv/.md, TUM files and plots here")
     p.add_argument("--force", action="store_true", help="overwrite results already in --out")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
