@@ -231,7 +231,7 @@ class SlamgymPgo(Frontend):
             if "imu" not in spec.extrinsics:
                 raise KeyError("slamgym-pgo with attitude='imu' needs the IMU's extrinsic")
             self._R_bi = np.asarray(spec.extrinsics["imu"], dtype=float)[:3, :3]  # base<-imu
-        self._up: np.ndarray | None = None  # the IMU's "up", in base_link
+        self._imu_quat: np.ndarray | None = None  # the IMU's latest attitude (w, x, y, z)
         self._up_odom: np.ndarray | None = None  # "up" in the odom frame (from keyframe 0)
         p = self.params
         self.buffer = SubmapBuffer(p["submap_scans"], p["submap_voxel"], p["submap_range"])
@@ -267,7 +267,7 @@ class SlamgymPgo(Frontend):
             raise RuntimeError("SlamgymPgo.update() before reset(spec)")
         odom = np.asarray(self.odometry.update(obs, time), dtype=float)
         if self.params["attitude"] == "imu":
-            self._up = self._imu_up(obs)
+            self._imu_quat = self._latest_imu_quat(obs)
         if self.wheel is not None:
             self._wheel_pose = self.wheel.update(obs, time)
         points, times, _ = self.spec.lidar_points(obs["lidar"])
@@ -318,15 +318,14 @@ class SlamgymPgo(Frontend):
         return np.array([kf.stamp for kf in self.keyframes]), self.graph.poses()
 
     # --- internals -----------------------------------------------------------------------
-    def _imu_up(self, obs: dict[str, Any]) -> np.ndarray:
-        """The IMU attitude's "up" direction in base_link (its latest sample)."""
+    def _latest_imu_quat(self, obs: dict[str, Any]) -> np.ndarray:
+        """The IMU's own attitude estimate (world<-imu, w x y z) from its latest sample."""
         if "imu" not in obs:
             raise KeyError("slamgym-pgo with attitude='imu' needs obs['imu'] (or attitude='off')")
         imu = np.asarray(obs["imu"], dtype=float)
         if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
             raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
-        R_wi = quat_to_mat(imu[-1, 6:10])  # world<-imu, the IMU's own estimate
-        return self._R_bi @ (R_wi.T @ _UP)
+        return imu[-1, 6:10].copy()
 
     def _output(self, odom: np.ndarray) -> np.ndarray:
         if self.keyframes:
@@ -367,12 +366,13 @@ class SlamgymPgo(Frontend):
                 extra.append((k - 1, rel, sig, True))
                 self.stats["wheel"] += 1
             self.graph.add_next(relative, info, extra)
-        if self._up is not None:
+        if self._imu_quat is not None:
+            up = self._R_bi @ (quat_to_mat(self._imu_quat).T @ _UP)  # "up" in base_link
             if k == 0:  # the odom frame is keyframe 0's base_link
-                self._up_odom = self.graph.pose(0)[:3, :3] @ self._up
+                self._up_odom = self.graph.pose(0)[:3, :3] @ up
             else:
                 sigma = math.radians(p["attitude_sigma_deg"])
-                self.graph.add_attitude(k, self._up_odom, self._up, sigma)
+                self.graph.add_attitude(k, self._up_odom, up, sigma)
                 self.stats["attitude"] += 1
         kf = Keyframe(k, float(time), odom.copy(), points, self._path)
         kf.extra.update(wheel=self._wheel_pose.copy(), ratio=ratio)
