@@ -56,6 +56,16 @@ holds z: over two Static laps z then wanders by up to 0.38 m (ATE 0.120 m agains
 0.049, whose z error is a rigid tilt the SE(3) alignment removes); with these factors 0.100,
 z still the largest part (RMS 0.097 m, x / y 0.014 / 0.020).
 
+Floor planes (``floor=True``, LeGO-LOAM's ground step as landmarks): each keyframe's submap
+gives its ground-like planes (:func:`.pgo.keyframes.floor_planes`: the floor it stands on and,
+from a ramp's deck, the hall floor below), each a GTSAM ``OrientedPlane3`` observation
+(``floor_sigma_deg`` on the normal, ``floor_sigma_d`` m on the distance) of the landmark it
+matches from the keyframe's graph pose (``floor_match_deg``, ``floor_match_m``: the z error a
+ramp's transitions leave, well under the 0.55 m of Ramp15's deck), else of a new one. One
+landmark for the whole hall floor holds every keyframe's height and tilt to it, so z no longer
+integrates the pitch error (the odometry's scans have no floor, the IMU's tilt is off by tenths
+of a degree).
+
 Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
 Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
 """
@@ -74,6 +84,7 @@ from slamgym.evaluation.frontends.pgo.keyframes import (
     KeyframePolicy,
     SubmapBuffer,
     deskew,
+    floor_planes,
     ground_motion,
     moved,
     weak_direction,
@@ -140,6 +151,11 @@ class SlamgymPgo(Frontend):
         ground: bool = True,
         ground_sigma_z0: float = 0.002,
         ground_sigma_z_per_m: float = 0.005,
+        floor: bool = True,
+        floor_sigma_deg: float = 0.2,
+        floor_sigma_d: float = 0.01,
+        floor_match_deg: float = 2.0,
+        floor_match_m: float = 0.15,
         checks: Checks | None = None,
     ) -> None:
         if isinstance(odometry, str):
@@ -164,6 +180,10 @@ class SlamgymPgo(Frontend):
             ("loop_sigma_r", loop_sigma_r),
             ("attitude_sigma_deg", attitude_sigma_deg),
             ("ground_sigma_z0", ground_sigma_z0),
+            ("floor_sigma_deg", floor_sigma_deg),
+            ("floor_sigma_d", floor_sigma_d),
+            ("floor_match_deg", floor_match_deg),
+            ("floor_match_m", floor_match_m),
         ):
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{key} = {value!r}; expected a positive number")
@@ -200,6 +220,11 @@ class SlamgymPgo(Frontend):
             "ground": bool(ground),
             "ground_sigma_z0": float(ground_sigma_z0),
             "ground_sigma_z_per_m": float(ground_sigma_z_per_m),
+            "floor": bool(floor),
+            "floor_sigma_deg": float(floor_sigma_deg),
+            "floor_sigma_d": float(floor_sigma_d),
+            "floor_match_deg": float(floor_match_deg),
+            "floor_match_m": float(floor_match_m),
         }
         if attitude not in ATTITUDE_MODES:
             raise ValueError(
@@ -258,6 +283,7 @@ class SlamgymPgo(Frontend):
                 "accepted",
                 "wheel",
                 "attitude",
+                "floor",
             ),
             0,
         )
@@ -374,6 +400,19 @@ class SlamgymPgo(Frontend):
                 sigma = math.radians(p["attitude_sigma_deg"])
                 self.graph.add_attitude(k, self._up_odom, up, sigma)
                 self.stats["attitude"] += 1
+        seen: set[int] = set()
+        for plane in floor_planes(points) if p["floor"] else ():
+            sn = math.radians(p["floor_sigma_deg"])
+            i = self.graph.observe_plane(
+                k,
+                plane,
+                [sn, sn, p["floor_sigma_d"]],
+                max_angle=math.radians(p["floor_match_deg"]),
+                max_distance=p["floor_match_m"],
+                taken=seen,
+            )
+            seen.add(i)
+            self.stats["floor"] += 1
         kf = Keyframe(k, float(time), odom.copy(), points, self._path)
         kf.extra.update(wheel=self._wheel_pose.copy(), ratio=ratio)
         self.keyframes.append(kf)

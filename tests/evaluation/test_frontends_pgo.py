@@ -59,10 +59,16 @@ def test_static_episode_scores_closures():
     env = gym.make("slamgym/Static-v0", laps=0.1, max_episode_steps=150)
     fes = {
         "slamgym-pgo": make_frontend(
-            "slamgym-pgo", wheel="off", attitude="off", ground=False, odometry_options={}
+            "slamgym-pgo",
+            wheel="off",
+            attitude="off",
+            ground=False,
+            floor=False,
+            odometry_options={},
         ),
         "kiss-icp": make_frontend("kiss-icp"),
-        "pgo-imu": make_frontend("slamgym-pgo", wheel="off", odometry_options={}),
+        "pgo-imu": make_frontend("slamgym-pgo", wheel="off", floor=False, odometry_options={}),
+        "pgo": make_frontend("slamgym-pgo"),  # the default: cropped odometry, IMU, floor planes
     }
     env = SlamEvaluation(env, fes)
     obs, info = env.reset(seed=0)
@@ -85,5 +91,13 @@ def test_static_episode_scores_closures():
     worst = {k: np.abs(v).max() for k, v in pitch.items()}
     assert worst["kiss-icp"] > 1.0  # measured 1.51 deg on this level floor
     assert worst["pgo-imu"] < 0.5 * worst["kiss-icp"]  # measured 0.47 deg
+    # the floor plane holds height and tilt: one landmark, seen from every keyframe
+    full = fes["pgo"]
+    assert full.stats["floor"] == full.stats["keyframes"] and len(full.graph.planes()) == 1
+    gt, _ = env.trajectories()
+    rise = gt.poses[:, 2, 3] - gt.poses[0, 2, 3]
+    z_err = {k: np.abs(est[k].poses[:, 2, 3] - rise).max() for k in ("kiss-icp", "pgo")}
+    assert z_err["kiss-icp"] > 0.07  # measured 0.107 m in 9 m
+    assert z_err["pgo"] < 0.4 * z_err["kiss-icp"]  # measured 0.023 m
     assert record["ate_m"] < 0.5
     assert isinstance(FrontendSpec.from_env(env), FrontendSpec)

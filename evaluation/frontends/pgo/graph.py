@@ -2,9 +2,10 @@
 
 Factors: a prior that pins keyframe 0 (the odom frame is the start pose), relative-pose
 (between) factors from odometry between consecutive keyframes, optional wheel factors, optional
-attitude (gravity-direction) factors on roll and pitch, and loop closure factors wrapped in a
-robust (Huber) kernel, so one closure that slipped through the checks is down-weighted instead of
-bending the whole graph.
+attitude (gravity-direction) factors on roll and pitch, plane factors between a keyframe and a
+floor plane landmark (GTSAM ``OrientedPlane3``) it stands on, and loop closure factors wrapped in
+a robust (Huber) kernel, so one closure that slipped through the checks is down-weighted instead
+of bending the whole graph.
 
 GTSAM's Pose3 tangent order is (rotation xyz, translation xyz); all sigmas here follow it.
 iSAM2 relinearises only what a new factor touches, so an odometry factor costs ~1 ms; after a
@@ -49,6 +50,7 @@ class PoseGraph:
         self.loop_iterations = int(loop_iterations)
         self.n = 0
         self._estimate: dict[int, np.ndarray] = {}
+        self._planes: list[np.ndarray] = []  # landmark estimates (a, b, c, d) in the odom frame
 
     def _pending(self):
         return self._gtsam.NonlinearFactorGraph(), self._gtsam.Values()
@@ -130,6 +132,54 @@ class PoseGraph:
         self.isam.update(graph, values)
         self._refresh()
 
+    def observe_plane(
+        self,
+        k: int,
+        measured,
+        sigmas,
+        max_angle: float = np.radians(2.0),
+        max_distance: float = 0.05,
+        taken=(),
+    ) -> int:
+        """Keyframe ``k`` measured a plane, ``measured`` = (a, b, c, d) in its own frame (unit
+        normal, a x + b y + c z + d = 0). It is the landmark whose current estimate, seen from
+        k's, is within ``max_angle`` rad and ``max_distance`` m of it (the nearest, not one of
+        ``taken``: those k already saw), else a new landmark placed by k's pose. ``sigmas``:
+        (normal, normal, distance) in rad / m. Returns the landmark's index."""
+        self._check(k)
+        gt = self._gtsam
+        m = np.asarray(measured, dtype=float).reshape(-1)
+        if m.shape != (4,) or not np.all(np.isfinite(m)) or abs(np.linalg.norm(m[:3]) - 1) > 1e-6:
+            raise GraphError(f"plane {measured!r}; expected (a, b, c, d) with a unit normal")
+        s = np.asarray(sigmas, dtype=float).reshape(-1)
+        if s.shape != (3,) or not np.all(np.isfinite(s)) or np.any(s <= 0):
+            raise GraphError(f"plane sigmas = {sigmas!r}; expected 3 positive numbers")
+        X = gt.Pose3(self._estimate[k])
+        best, best_gap = None, None
+        for i, coeffs in enumerate(self._planes):
+            if i in taken:
+                continue
+            seen = gt.OrientedPlane3(coeffs).transform(X).planeCoefficients()
+            angle = float(np.arccos(np.clip(seen[:3] @ m[:3], -1.0, 1.0)))
+            gap = abs(float(seen[3] - m[3]))
+            if angle <= max_angle and gap <= max_distance and (best is None or gap < best_gap):
+                best, best_gap = i, gap
+        graph, values = self._pending()
+        if best is None:
+            best = len(self._planes)
+            world = gt.OrientedPlane3(m).transform(X.inverse())
+            values.insert(gt.symbol("l", best), world)
+            self._planes.append(world.planeCoefficients())
+        noise = gt.noiseModel.Diagonal.Sigmas(s)
+        graph.add(gt.OrientedPlane3Factor(m, noise, int(k), gt.symbol("l", best)))
+        self.isam.update(graph, values)
+        self._refresh()
+        return best
+
+    def planes(self) -> np.ndarray:
+        """The plane landmarks' current estimates, (L, 4) (a, b, c, d) in the odom frame."""
+        return np.array(self._planes).reshape(-1, 4)
+
     def pose(self, k: int) -> np.ndarray:
         """The current optimised odom<-base_link of keyframe ``k``."""
         self._check(k)
@@ -160,3 +210,8 @@ class PoseGraph:
     def _refresh(self) -> None:
         values = self.isam.calculateEstimate()
         self._estimate = {k: values.atPose3(k).matrix() for k in range(self.n)}
+        sym = self._gtsam.symbol
+        self._planes = [
+            values.atOrientedPlane3(sym("l", i)).planeCoefficients()
+            for i in range(len(self._planes))
+        ]

@@ -142,3 +142,59 @@ def ground_motion(relative: np.ndarray) -> np.ndarray:
     along = float(T[:2, 3] @ chord[:2]) / max(float(np.hypot(*chord[:2])) ** 2, 1e-12)
     T[2, 3] = along * chord[2]
     return T
+
+
+def _fit_plane(near: np.ndarray, min_points: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """Trimmed least-squares plane through ``near`` from the level plane at its median height:
+    refitted to the points within 5, 3, then 2 cm (three times) of the last fit. Returns
+    ((a, b, c, d) with the normal up, the 2 cm inlier mask) or None."""
+    normal, d = np.array([0.0, 0.0, 1.0]), -float(np.median(near[:, 2]))
+    for threshold in (0.05, 0.03, 0.02, 0.02, 0.02):
+        inliers = near[np.abs(near @ normal + d) < threshold]
+        if len(inliers) < min_points:
+            return None
+        centre = inliers.mean(axis=0)
+        normal = np.linalg.svd(inliers - centre, full_matrices=False)[2][2]
+        normal = normal if normal[2] > 0 else -normal
+        d = -float(normal @ centre)
+    return np.array([*normal, d]), np.abs(near @ normal + d) < 0.02
+
+
+def floor_planes(
+    points: np.ndarray,
+    below: float = 0.05,
+    radius: float = 10.0,
+    max_tilt_deg: float = 20.0,
+    min_points: int = 100,
+    max_rmse: float = 0.01,
+    max_planes: int = 3,
+) -> list[np.ndarray]:
+    """The ground-like planes around base_link (the floor it stands on, and e.g. the hall floor
+    seen from a ramp's deck), each as plane coefficients (a, b, c, d), a x + b y + c z + d = 0
+    in base_link with (a, b, c) the unit normal pointing up; the largest first.
+
+    Candidates: ``points`` (M, 3) in base_link below ``below`` m and within ``radius`` m
+    horizontally. Planes are peeled off one at a time: a trimmed least-squares fit (deterministic,
+    unlike RANSAC) from the level plane at the remaining points' median height, kept when it has
+    ``min_points`` inliers within 2 cm with an RMS residual below ``max_rmse`` m and a normal
+    within ``max_tilt_deg`` of base_link's z; its points within 5 cm are then removed. A mixture
+    (a ramp's foot with the floor, people) has a large residual and gives nothing."""
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise KeyframeError(f"points of shape {p.shape}; expected (M, 3)")
+    near = p[(p[:, 2] < below) & (np.hypot(p[:, 0], p[:, 1]) < radius)]
+    planes: list[np.ndarray] = []
+    while len(planes) < max_planes and len(near) >= min_points:
+        fit = _fit_plane(near, min_points)
+        if fit is None:
+            break
+        plane, inliers = fit
+        rmse = math.sqrt(float(np.mean((near[inliers] @ plane[:3] + plane[3]) ** 2)))
+        if (
+            inliers.sum() >= min_points
+            and rmse <= max_rmse
+            and plane[2] >= math.cos(math.radians(max_tilt_deg))
+        ):
+            planes.append(plane)
+        near = near[np.abs(near @ plane[:3] + plane[3]) >= 0.05]
+    return planes

@@ -12,6 +12,7 @@ from slamgym.evaluation.frontends.pgo.keyframes import (
     KeyframePolicy,
     SubmapBuffer,
     deskew,
+    floor_planes,
     ground_motion,
     moved,
     weak_direction,
@@ -93,3 +94,34 @@ def test_ground_motion_rebuilds_the_climb_of_an_arc():
         np.testing.assert_array_equal(out[:3, :3], noisy[:3, :3])
     with pytest.raises(KeyframeError, match="4x4"):
         ground_motion(np.eye(3))
+
+
+def test_floor_planes_under_a_level_and_a_tilted_robot():
+    """A floor 0.16 m below base_link with 5 mm noise and a wall: the fit ignores the wall and
+    finds the height to a few mm and the tilt to a tenth of a degree; a platform (half the floor
+    0.55 m lower, as the hall floor seen from a ramp's deck) gives both levels, and a ramp
+    rising ahead is not mistaken for part of the floor."""
+    rng = np.random.default_rng(0)
+    xy = rng.uniform(-8, 8, size=(3000, 2))
+    ground = np.c_[xy, -0.16 + rng.normal(0, 0.005, len(xy))]
+    wall = np.c_[np.full(500, 4.0), rng.uniform(-8, 8, 500), rng.uniform(-0.16, 3.0, 500)]
+    scene = np.vstack([ground, wall])
+    for pitch_deg in (0.0, 3.0):
+        R = Rotation.from_euler("y", pitch_deg, degrees=True).as_matrix()
+        planes = floor_planes(scene @ R.T)
+        assert len(planes) == 1
+        plane = planes[0]
+        tilt = math.degrees(math.acos(plane[:3] @ (R @ [0, 0, 1])))
+        assert tilt < 0.1
+        assert plane[3] == pytest.approx(0.16, abs=0.003)
+    deck = ground.copy()
+    deck[deck[:, 0] > 0, 2] -= 0.55
+    heights = sorted(round(float(p[3]), 3) for p in floor_planes(deck))
+    assert heights == pytest.approx([0.16, 0.71], abs=0.003)
+    foot = ground.copy()  # 15 deg up from x = 0, then level: a smooth blend, not a plane
+    foot[:, 2] += np.clip(foot[:, 0], 0, None) * np.tan(np.radians(15)) * (foot[:, 0] < 1.0)
+    foot[:, 2] += (foot[:, 0] >= 1.0) * np.tan(np.radians(15))
+    assert all(p[3] == pytest.approx(0.16, abs=0.003) for p in floor_planes(foot))
+    assert floor_planes(ground[:50]) == []
+    with pytest.raises(KeyframeError, match="expected \\(M, 3\\)"):
+        floor_planes(np.zeros((5, 2)))

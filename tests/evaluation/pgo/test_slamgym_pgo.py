@@ -33,7 +33,9 @@ class SimulatedOdometry(Frontend):
 
 def _run(world, truth, odometry, **cast_kw):
     spec = FrontendSpec.nominal({"lidar": world.T_BL}, world.points_of)
-    fe = SlamgymPgo(odometry=SimulatedOdometry(), wheel="off", attitude="off")
+    # floor planes off: these tests compare outputs with the planted odometry before a closure
+    # (floor factors would adjust its z by mm); they are tested in test_graph / test_keyframes
+    fe = SlamgymPgo(odometry=SimulatedOdometry(), wheel="off", attitude="off", floor=False)
     fe.reset(spec)
     rng = np.random.default_rng(0)
     start = np.linalg.inv(odometry[0])
