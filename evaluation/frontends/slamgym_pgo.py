@@ -41,6 +41,13 @@ the start: door frames and corners), so it does not catch that stall either; the
 KISS-ICP's: with the floor points cropped it goes away (0.08 m ATE over the first 40 s, against
 0.65), but then z drifts 1 m in a lap, so the crop is not used.
 
+Sparse scans: a scan with fewer than ``min_scan_fraction`` of the recent median's points
+(in Dynamic a pedestrian walks through the robot at 513.8 s of seed 0 and the sensor sees
+almost nothing for 0.3 s) is left out of the submaps, and no keyframe is made until it has left
+the buffer: the odometry jumps for a scan or two there (0.8 m sideways), and a keyframe made at
+the jumped pose once got a closure that "verified" it (its submap was shifted with it). The
+step across it gets a wheel factor when the encoders are in use.
+
 Attitude factors (``attitude="imu"``): at each keyframe the IMU's own attitude estimate (its
 orientation output, the gyro pulled towards gravity by its on-board filter; only its "up"
 direction is used, never its yaw) gives the keyframe's roll and pitch, ``attitude_sigma_deg``,
@@ -73,6 +80,7 @@ Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimise
 from __future__ import annotations
 
 import math
+from collections import deque
 from typing import Any
 
 import numpy as np
@@ -156,6 +164,7 @@ class SlamgymPgo(Frontend):
         floor_sigma_d: float = 0.01,
         floor_match_deg: float = 2.0,
         floor_match_m: float = 0.15,
+        min_scan_fraction: float = 0.5,
         checks: Checks | None = None,
     ) -> None:
         if isinstance(odometry, str):
@@ -225,7 +234,10 @@ class SlamgymPgo(Frontend):
             "floor_sigma_d": float(floor_sigma_d),
             "floor_match_deg": float(floor_match_deg),
             "floor_match_m": float(floor_match_m),
+            "min_scan_fraction": float(min_scan_fraction),
         }
+        if not 0 <= min_scan_fraction < 1:
+            raise ValueError(f"min_scan_fraction = {min_scan_fraction!r}; expected 0 <= f < 1")
         if attitude not in ATTITUDE_MODES:
             raise ValueError(
                 f"attitude = {attitude!r}; expected one of {', '.join(ATTITUDE_MODES)}"
@@ -266,6 +278,10 @@ class SlamgymPgo(Frontend):
         self._clouds: list = []
         self._prev_odom: np.ndarray | None = None
         self._path = 0.0
+        self._counts: deque = deque(maxlen=50)  # recent scans' point counts
+        self._scans = 0  # scans with points so far
+        self._sparse_until = 0  # no keyframe before this scan (a sparse one is in the buffer)
+        self._sparse_since_keyframe = False
         self._pending: tuple | None = None  # (k, c, T_c_k, correction) awaiting a second
         self._closures: list[tuple[int, int, np.ndarray]] = []  # (c, k, T_c_k) accepted
         self._pose = np.eye(4)
@@ -284,6 +300,7 @@ class SlamgymPgo(Frontend):
                 "wheel",
                 "attitude",
                 "floor",
+                "sparse",
             ),
             0,
         )
@@ -297,17 +314,29 @@ class SlamgymPgo(Frontend):
         if self.wheel is not None:
             self._wheel_pose = self.wheel.update(obs, time)
         points, times, _ = self.spec.lidar_points(obs["lidar"])
-        if len(points) == 0:  # the reset observation has no revolution yet
+        if len(points) == 0 and not self._counts:  # the reset observation has no revolution yet
             self._prev_odom = odom
             return self._output(odom)
+        p = self.params
         prev = self._prev_odom if self._prev_odom is not None else odom
         self._path += moved(prev, odom)[0]
-        base = points @ self._T_bl[:3, :3].T + self._T_bl[:3, 3]
-        fraction = np.clip(times / self.spec.lidar_period, 0.0, 1.0)
-        self.buffer.add(deskew(base, fraction, np.linalg.inv(prev) @ odom), odom)
+        self._scans += 1
+        if self._counts and len(points) < p["min_scan_fraction"] * np.median(self._counts):
+            # most rays blocked (a person walking through the sensor in Dynamic): the odometry
+            # can jump for a scan or two, so no keyframe until this scan has left the submap
+            self._sparse_until = self._scans + p["submap_scans"]
+            self._sparse_since_keyframe = True
+            self.stats["sparse"] += 1
+        else:
+            base = points @ self._T_bl[:3, :3].T + self._T_bl[:3, 3]
+            fraction = np.clip(times / self.spec.lidar_period, 0.0, 1.0)
+            self.buffer.add(deskew(base, fraction, np.linalg.inv(prev) @ odom), odom)
+        self._counts.append(len(points))
         self._prev_odom = odom
         if not self.keyframes:
             self._add_keyframe(odom, time)
+        elif self._scans < self._sparse_until:
+            pass  # wait until the sparse scan has left the submap and the odometry settled
         elif self.policy.due(self.keyframes[-1].odom, odom) or (
             self.wheel is not None
             and self.policy.due(self.keyframes[-1].extra["wheel"], self._wheel_pose)
@@ -385,7 +414,8 @@ class SlamgymPgo(Frontend):
             if w < 1.0 and weak is not None:
                 # scan matching can slide along ``weak``: trust it less there (down to 1 %)
                 info[3:, 3:] -= (1.0 - max(w, 0.01)) * st**-2 * np.outer(weak, weak)
-            if self.wheel is not None and (p["wheel"] == "always" or w < 1.0):
+            sparse, self._sparse_since_keyframe = self._sparse_since_keyframe, False
+            if self.wheel is not None and (p["wheel"] == "always" or w < 1.0 or sparse):
                 rel = np.linalg.inv(last.extra["wheel"]) @ self._wheel_pose
                 sw = p["wheel_sigma_t0"] + p["wheel_sigma_t_per_m"] * moved(np.eye(4), rel)[0]
                 sig = [1.0, 1.0, p["wheel_sigma_yaw"], sw, sw, 1.0]  # planar: no z/roll/pitch

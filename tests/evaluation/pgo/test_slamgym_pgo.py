@@ -98,3 +98,37 @@ def test_look_alike_place_is_not_closed(world):
     assert result.accepted
     # while the truth between the two is 20 m apart
     assert np.linalg.norm((np.linalg.inv(gt[0]) @ gt[-1])[:2, 3]) > 19.0
+
+
+def test_no_keyframe_while_a_sparse_scan_has_the_odometry_jumping(world):
+    """A person walking through the sensor (Dynamic, 513.8 s) empties two scans and KISS-ICP
+    jumps 0.8 m sideways for them. No keyframe is made until the sparse scans have left the
+    submap, so none sits at the jumped pose (one did, and a closure then "verified" it)."""
+    truth = world.path([(-6, -1), (6, -1)], step=0.3)
+    odometry = [T.copy() for T in truth]
+    blocked = range(20, 22)
+    for i in blocked:
+        odometry[i][1, 3] += 0.8
+    spec = FrontendSpec.nominal({"lidar": world.T_BL}, world.points_of)
+    fe = SlamgymPgo(
+        odometry=SimulatedOdometry(),
+        wheel="off",
+        attitude="off",
+        floor=False,
+        keyframe_distance=0.5,
+    )
+    fe.reset(spec)
+    rng = np.random.default_rng(0)
+    for k, (T, odo_k) in enumerate(zip(truth, odometry)):
+        ranges = world.cast(T, rng=rng)
+        if k in blocked:
+            ranges = np.zeros_like(ranges)  # every return under the minimum range
+        fe.update({"lidar": ranges, "odometry": np.linalg.inv(truth[0]) @ odo_k}, 0.1 * (k + 1))
+    assert fe.stats["sparse"] == len(blocked)
+    stamps, poses = fe.keyframe_poses()
+    made = np.round(stamps / 0.1).astype(int) - 1
+    assert not set(made) & set(range(20, 21 + fe.params["submap_scans"]))
+    assert len(made) >= 10  # every 0.5 m elsewhere (measured 15)
+    assert np.abs(poses[:, 1, 3]).max() < 0.05  # the path is the odom frame's x axis
+    with pytest.raises(ValueError, match="min_scan_fraction = 1.5"):
+        SlamgymPgo(odometry=SimulatedOdometry(), min_scan_fraction=1.5)
