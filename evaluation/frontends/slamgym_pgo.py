@@ -61,7 +61,8 @@ heading (0 on a level floor, the climb on a ramp), with sigma ``ground_sigma_z0`
 ``ground_sigma_z_per_m`` x step. With the floor cropped from its odometry's scans nothing else
 holds z: over two Static laps z then wanders by up to 0.38 m (ATE 0.120 m against KISS-ICP's
 0.049, whose z error is a rigid tilt the SE(3) alignment removes); with these factors 0.100,
-z still the largest part (RMS 0.097 m, x / y 0.014 / 0.020).
+z still the largest part (RMS 0.097 m, x / y 0.014 / 0.020): z integrates the pitch error. The
+floor planes below hold it (one Static lap: z RMS 0.086 -> 0.028 m, ATE 0.088 -> 0.038).
 
 Floor planes (``floor=True``, LeGO-LOAM's ground step as landmarks): each keyframe's submap
 gives its ground-like planes (:func:`.pgo.keyframes.floor_planes`: the floor it stands on and,
