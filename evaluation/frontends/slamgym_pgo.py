@@ -64,15 +64,15 @@ holds z: over two Static laps z then wanders by up to 0.38 m (ATE 0.120 m agains
 z still the largest part (RMS 0.097 m, x / y 0.014 / 0.020): z integrates the pitch error. The
 floor planes below hold it (one Static lap: z RMS 0.086 -> 0.028 m, ATE 0.088 -> 0.038).
 
-Floor planes (``floor=True``, LeGO-LOAM's ground step as landmarks): each keyframe's submap
-gives its ground-like planes (:func:`.pgo.keyframes.floor_planes`: the floor it stands on and,
-from a ramp's deck, the hall floor below), each a GTSAM ``OrientedPlane3`` observation
-(``floor_sigma_deg`` on the normal, ``floor_sigma_d`` m on the distance) of the landmark it
-matches from the keyframe's graph pose (``floor_match_deg``, ``floor_match_m``: the z error a
-ramp's transitions leave, well under the 0.55 m of Ramp15's deck), else of a new one. One
-landmark for the whole hall floor holds every keyframe's height and tilt to it, so z no longer
-integrates the pitch error (the odometry's scans have no floor, the IMU's tilt is off by tenths
-of a degree).
+Floor levels (``floor=True``, LeGO-LOAM's ground step): each keyframe's submap gives its
+ground-like planes (:func:`.pgo.keyframes.floor_planes`: the floor it stands on and, from a
+ramp's deck, the hall floor below). A plane that is level by the keyframe's graph rotation
+(``floor_match_deg``) belongs to the floor level whose height it predicts within
+``floor_match_m`` (the z error a ramp's transitions leave, well under the 0.55 m of Ramp15's
+deck), else starts a new level; on a known level it gives the keyframe's height
+(``floor_sigma_d`` m, Huber) and, by its normal, its tilt (``floor_sigma_deg``). The hall floor,
+seen from keyframe 0, then holds every keyframe's height, so z no longer integrates the pitch
+error (the odometry's scans have no floor, the IMU's tilt is off by tenths of a degree).
 
 Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
 Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
@@ -431,19 +431,17 @@ class SlamgymPgo(Frontend):
                 sigma = math.radians(p["attitude_sigma_deg"])
                 self.graph.add_attitude(k, self._up_odom, up, sigma)
                 self.stats["attitude"] += 1
-        seen: set[int] = set()
+        up = self._up_odom if self._up_odom is not None else _UP
         for plane in floor_planes(points) if p["floor"] else ():
-            sn = math.radians(p["floor_sigma_deg"])
-            i = self.graph.observe_plane(
+            level = self.graph.observe_level(
                 k,
                 plane,
-                [sn, sn, p["floor_sigma_d"]],
+                up,
+                [math.radians(p["floor_sigma_deg"]), p["floor_sigma_d"]],
                 max_angle=math.radians(p["floor_match_deg"]),
                 max_distance=p["floor_match_m"],
-                taken=seen,
             )
-            seen.add(i)
-            self.stats["floor"] += 1
+            self.stats["floor"] += level is not None
         kf = Keyframe(k, float(time), odom.copy(), points, self._path)
         kf.extra.update(wheel=self._wheel_pose.copy(), ratio=ratio)
         self.keyframes.append(kf)

@@ -91,9 +91,9 @@ def test_static_episode_scores_closures():
     worst = {k: np.abs(v).max() for k, v in pitch.items()}
     assert worst["kiss-icp"] > 1.0  # measured 1.51 deg on this level floor
     assert worst["pgo-imu"] < 0.5 * worst["kiss-icp"]  # measured 0.47 deg
-    # the floor plane holds height and tilt: one landmark, seen from every keyframe
+    # the floor level holds height and tilt: one level, seen from every keyframe
     full = fes["pgo"]
-    assert full.stats["floor"] == full.stats["keyframes"] and len(full.graph.planes()) == 1
+    assert full.stats["floor"] == full.stats["keyframes"] and len(full.graph.levels()) == 1
     gt, _ = env.trajectories()
     rise = gt.poses[:, 2, 3] - gt.poses[0, 2, 3]
     z_err = {k: np.abs(est[k].poses[:, 2, 3] - rise).max() for k in ("kiss-icp", "pgo")}

@@ -2,8 +2,8 @@
 
 Factors: a prior that pins keyframe 0 (the odom frame is the start pose), relative-pose
 (between) factors from odometry between consecutive keyframes, optional wheel factors, optional
-attitude (gravity-direction) factors on roll and pitch, plane factors between a keyframe and a
-floor plane landmark (GTSAM ``OrientedPlane3``) it stands on, and loop closure factors wrapped in
+attitude (gravity-direction) factors on roll and pitch, height factors from the floor level a
+keyframe stands on (with its tilt from the floor's normal), and loop closure factors wrapped in
 a robust (Huber) kernel, so one closure that slipped through the checks is down-weighted instead
 of bending the whole graph.
 
@@ -50,7 +50,7 @@ class PoseGraph:
         self.loop_iterations = int(loop_iterations)
         self.n = 0
         self._estimate: dict[int, np.ndarray] = {}
-        self._planes: list[np.ndarray] = []  # landmark estimates (a, b, c, d) in the odom frame
+        self._levels: list[float] = []  # floor levels' heights along "up" (odom frame)
 
     def _pending(self):
         return self._gtsam.NonlinearFactorGraph(), self._gtsam.Values()
@@ -132,53 +132,71 @@ class PoseGraph:
         self.isam.update(graph, values)
         self._refresh()
 
-    def observe_plane(
+    def observe_level(
         self,
         k: int,
         measured,
+        up,
         sigmas,
         max_angle: float = np.radians(2.0),
-        max_distance: float = 0.05,
-        taken=(),
-    ) -> int:
-        """Keyframe ``k`` measured a plane, ``measured`` = (a, b, c, d) in its own frame (unit
-        normal, a x + b y + c z + d = 0). It is the landmark whose current estimate, seen from
-        k's, is within ``max_angle`` rad and ``max_distance`` m of it (the nearest, not one of
-        ``taken``: those k already saw), else a new landmark placed by k's pose. ``sigmas``:
-        (normal, normal, distance) in rad / m. Returns the landmark's index."""
+        max_distance: float = 0.15,
+    ) -> int | None:
+        """Keyframe ``k`` measured a ground-like plane, ``measured`` = (a, b, c, d) in its own
+        frame (unit normal up, a x + b y + c z + d = 0). A plane that is level in the odom frame
+        (its normal, rotated by k's estimate, within ``max_angle`` rad of ``up``) is a floor
+        level: the one whose height along ``up`` is within ``max_distance`` m of what k's
+        estimate predicts (the nearest), else a new level at that height. On a known level the
+        plane gives k's height (``sigmas[1]`` m, Huber) and, through its normal, k's tilt
+        (an attitude factor, ``sigmas[0]`` rad). Returns the level's index, or None for a plane
+        that is not level (a ramp's slope: the ground-motion factor covers those).
+
+        Unary factors, not plane landmarks: a landmark seen from every keyframe joins them all
+        in one clique (iSAM2's fill-in), and with GTSAM's OrientedPlane3 landmarks the graph's
+        yaw drifted 1.2 deg in 60 s on a Static lap without any closure."""
         self._check(k)
-        gt = self._gtsam
         m = np.asarray(measured, dtype=float).reshape(-1)
         if m.shape != (4,) or not np.all(np.isfinite(m)) or abs(np.linalg.norm(m[:3]) - 1) > 1e-6:
             raise GraphError(f"plane {measured!r}; expected (a, b, c, d) with a unit normal")
         s = np.asarray(sigmas, dtype=float).reshape(-1)
-        if s.shape != (3,) or not np.all(np.isfinite(s)) or np.any(s <= 0):
-            raise GraphError(f"plane sigmas = {sigmas!r}; expected 3 positive numbers")
-        X = gt.Pose3(self._estimate[k])
-        best, best_gap = None, None
-        for i, coeffs in enumerate(self._planes):
-            if i in taken:
-                continue
-            seen = gt.OrientedPlane3(coeffs).transform(X).planeCoefficients()
-            angle = float(np.arccos(np.clip(seen[:3] @ m[:3], -1.0, 1.0)))
-            gap = abs(float(seen[3] - m[3]))
-            if angle <= max_angle and gap <= max_distance and (best is None or gap < best_gap):
-                best, best_gap = i, gap
+        if s.shape != (2,) or not np.all(np.isfinite(s)) or np.any(s <= 0):
+            raise GraphError(f"level sigmas = {sigmas!r}; expected 2 positive numbers (rad, m)")
+        n = np.asarray(up, dtype=float).reshape(3)
+        n = n / np.linalg.norm(n)
+        X = self._estimate[k]
+        if float(np.arccos(np.clip((X[:3, :3] @ m[:3]) @ n, -1.0, 1.0))) > max_angle:
+            return None
+        height = float(n @ X[:3, 3]) - float(m[3])  # the floor's height along up
+        gaps = [abs(height - h) for h in self._levels]
+        if not gaps or min(gaps) > max_distance:
+            self._levels.append(height)
+            return len(self._levels) - 1
+        i = int(np.argmin(gaps))
+        self._add_height(k, n, self._levels[i] + float(m[3]), float(s[1]))
+        self.add_attitude(k, n, m[:3], float(s[0]))
+        return i
+
+    def levels(self) -> list[float]:
+        """The floor levels' heights along ``up`` (m, odom frame), in the order first seen."""
+        return list(self._levels)
+
+    def _add_height(self, k: int, up: np.ndarray, height: float, sigma: float) -> None:
+        """Keyframe k's position along ``up`` is ``height``, Huber-robust."""
+        gt = self._gtsam
+
+        def error(this, values, jacobians):
+            pose = values.atPose3(this.keys()[0])
+            if jacobians is not None:  # Pose3 retracts t + R dt: d(up.t)/d(rot, dt) = (0, up^T R)
+                jacobians[0] = np.hstack([np.zeros(3), up @ pose.rotation().matrix()])[None]
+            return np.array([float(up @ pose.translation()) - height])
+
+        model = gt.noiseModel.Robust.Create(
+            gt.noiseModel.mEstimator.Huber.Create(self.huber_k),
+            gt.noiseModel.Isotropic.Sigma(1, sigma),
+        )
         graph, values = self._pending()
-        if best is None:
-            best = len(self._planes)
-            world = gt.OrientedPlane3(m).transform(X.inverse())
-            values.insert(gt.symbol("l", best), world)
-            self._planes.append(world.planeCoefficients())
-        noise = gt.noiseModel.Diagonal.Sigmas(s)
-        graph.add(gt.OrientedPlane3Factor(m, noise, int(k), gt.symbol("l", best)))
+        graph.add(gt.CustomFactor(model, [int(k)], error))
         self.isam.update(graph, values)
         self._refresh()
-        return best
-
-    def planes(self) -> np.ndarray:
-        """The plane landmarks' current estimates, (L, 4) (a, b, c, d) in the odom frame."""
-        return np.array(self._planes).reshape(-1, 4)
 
     def pose(self, k: int) -> np.ndarray:
         """The current optimised odom<-base_link of keyframe ``k``."""
@@ -210,8 +228,3 @@ class PoseGraph:
     def _refresh(self) -> None:
         values = self.isam.calculateEstimate()
         self._estimate = {k: values.atPose3(k).matrix() for k in range(self.n)}
-        sym = self._gtsam.symbol
-        self._planes = [
-            values.atOrientedPlane3(sym("l", i)).planeCoefficients()
-            for i in range(len(self._planes))
-        ]

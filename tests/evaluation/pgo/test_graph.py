@@ -126,46 +126,54 @@ def test_bad_attitude_calls_are_named():
         g.add_attitude(0, [0, 0, 0], [0, 0, 1], 0.01)
 
 
-def test_floor_plane_landmark_holds_z_against_a_pitch_drift():
+def test_floor_level_holds_z_against_a_pitch_drift():
     """The same drifting straight, this time with each keyframe measuring the floor 0.16 m below
-    it (as a wheeled robot does): every observation associates with one landmark, which holds z
-    and pitch where attitude factors alone leave a biased IMU's integral."""
+    it (as a wheeled robot does): every observation is of the one level keyframe 0 found, which
+    holds z and pitch where attitude factors alone leave a biased IMU's integral; yaw and x/y
+    are left to the odometry."""
     floor = [0.0, 0.0, 1.0, 0.16]  # a x + b y + c z + d = 0 in base_link: z = -0.16
     truth = [np.eye(4)]
     for _ in range(30):
         step = np.eye(4)
-        step[0, 3] = 1.5
+        step[:2, 3] = [1.5, 0.02]
         truth.append(truth[-1] @ step)
-    errors, landmarks = {}, set()
+    errors, levels = {}, set()
     for planes in (False, True):
         g = PoseGraph()
         g.add_first(truth[0])
         if planes:
-            landmarks.add(g.observe_plane(0, floor, [0.003, 0.003, 0.01]))
+            levels.add(g.observe_level(0, floor, [0, 0, 1], [0.003, 0.01]))
         for k in range(1, len(truth)):
             g.add_next(np.linalg.inv(truth[k - 1]) @ truth[k] @ _pitch(math.radians(-0.1)), ODO)
             if planes:
-                landmarks.add(g.observe_plane(k, floor, [0.003, 0.003, 0.01]))
+                levels.add(g.observe_level(k, floor, [0, 0, 1], [0.003, 0.01]))
         errors[planes] = abs(g.pose(30)[2, 3])
     assert errors[False] > 0.5  # measured 1.14 m
     assert errors[True] < 0.02
-    assert landmarks == {0}
-    np.testing.assert_allclose(g.planes(), [floor], atol=1e-3)  # the odom frame's floor
+    assert levels == {0} and g.levels() == [pytest.approx(-0.16)]
+    pitch = math.degrees(math.asin(-g.pose(30)[2, 0]))
+    assert abs(pitch) < 0.05
+    np.testing.assert_allclose(g.pose(30)[:2, 3], truth[30][:2, 3], atol=1e-3)
+    yaw = math.atan2(g.pose(30)[1, 0], g.pose(30)[0, 0])
+    assert abs(yaw) < 1e-4
 
 
-def test_a_second_floor_level_is_a_new_landmark():
-    """A keyframe 0.5 m higher (a platform) sees a floor that is not the first one's."""
+def test_a_second_floor_level_and_a_slope():
+    """A keyframe 0.5 m higher (a platform) sees a floor that is not the first one's; a plane
+    tilted 15 deg in the odom frame (a ramp) is no level at all."""
     g = PoseGraph()
     g.add_first(np.eye(4))
-    assert g.observe_plane(0, [0, 0, 1, 0.16], [0.003, 0.003, 0.01]) == 0
+    assert g.observe_level(0, [0, 0, 1, 0.16], [0, 0, 1], [0.003, 0.01]) == 0
     up = np.eye(4)
     up[:3, 3] = [2.0, 0.0, 0.5]
     g.add_next(up, ODO)
-    assert g.observe_plane(1, [0, 0, 1, 0.16], [0.003, 0.003, 0.01]) == 1
-    np.testing.assert_allclose(g.planes()[1], [0, 0, 1, -0.34], atol=1e-6)
+    assert g.observe_level(1, [0, 0, 1, 0.16], [0, 0, 1], [0.003, 0.01]) == 1
+    assert g.levels() == [pytest.approx(-0.16), pytest.approx(0.34)]
+    slope = [math.sin(math.radians(15)), 0.0, math.cos(math.radians(15)), 0.16]
+    assert g.observe_level(1, slope, [0, 0, 1], [0.003, 0.01]) is None
     with pytest.raises(GraphError, match="unit normal"):
-        g.observe_plane(1, [0, 0, 2, 0.16], [0.003, 0.003, 0.01])
-    with pytest.raises(GraphError, match="plane sigmas"):
-        g.observe_plane(1, [0, 0, 1, 0.16], [0.003, 0.01])
+        g.observe_level(1, [0, 0, 2, 0.16], [0, 0, 1], [0.003, 0.01])
+    with pytest.raises(GraphError, match="level sigmas"):
+        g.observe_level(1, [0, 0, 1, 0.16], [0, 0, 1], [0.003])
     with pytest.raises(GraphError, match="keyframe 2"):
-        g.observe_plane(2, [0, 0, 1, 0.16], [0.003, 0.003, 0.01])
+        g.observe_level(2, [0, 0, 1, 0.16], [0, 0, 1], [0.003, 0.01])
