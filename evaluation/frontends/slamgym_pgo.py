@@ -39,7 +39,9 @@ against kiss-icp's 0.059 / 0.052; ``off`` and ``degenerate`` 0.059 / 0.052), so 
 ``degenerate``. The corridor's submaps are not degenerate by the normals test (ratio 0.29-0.42 at
 the start: door frames and corners), so it does not catch that stall either; the stall is
 KISS-ICP's: with the floor points cropped it goes away (0.08 m ATE over the first 40 s, against
-0.65), but then z drifts 1 m in a lap, so the crop is not used.
+0.65), but then z drifts 1 m in a lap, so the crop (on by default,
+``DEFAULT_ODOMETRY_OPTIONS``) comes with the attitude, ground-motion and floor-level factors
+below.
 
 Sparse scans: a scan with fewer than ``min_scan_fraction`` of the recent median's points
 (in Dynamic a pedestrian walks through the robot at 513.8 s of seed 0 and the sensor sees
@@ -62,7 +64,7 @@ heading (0 on a level floor, the climb on a ramp), with sigma ``ground_sigma_z0`
 holds z: over two Static laps z then wanders by up to 0.38 m (ATE 0.120 m against KISS-ICP's
 0.049, whose z error is a rigid tilt the SE(3) alignment removes); with these factors 0.100,
 z still the largest part (RMS 0.097 m, x / y 0.014 / 0.020): z integrates the pitch error. The
-floor planes below hold it (one Static lap: z RMS 0.086 -> 0.028 m, ATE 0.088 -> 0.038).
+floor levels below hold it (two Static laps: ATE 0.038 m, z RMS 0.030).
 
 Floor levels (``floor=True``, LeGO-LOAM's ground step): each keyframe's submap gives its
 ground-like planes (:func:`.pgo.keyframes.floor_planes`: the floor it stands on and, from a
@@ -432,12 +434,13 @@ class SlamgymPgo(Frontend):
                 self.graph.add_attitude(k, self._up_odom, up, sigma)
                 self.stats["attitude"] += 1
         up = self._up_odom if self._up_odom is not None else _UP
+        level_sigmas = [math.radians(p["floor_sigma_deg"]), p["floor_sigma_d"]]
         for plane in floor_planes(points) if p["floor"] else ():
             level = self.graph.observe_level(
                 k,
                 plane,
                 up,
-                [math.radians(p["floor_sigma_deg"]), p["floor_sigma_d"]],
+                level_sigmas,
                 max_angle=math.radians(p["floor_match_deg"]),
                 max_distance=p["floor_match_m"],
             )

@@ -144,10 +144,10 @@ def ground_motion(relative: np.ndarray) -> np.ndarray:
     return T
 
 
-def _fit_plane(near: np.ndarray, min_points: int) -> tuple[np.ndarray, np.ndarray] | None:
+def _fit_plane(near: np.ndarray, min_points: int) -> np.ndarray | None:
     """Trimmed least-squares plane through ``near`` from the level plane at its median height:
     refitted to the points within 5, 3, then 2 cm (three times) of the last fit. Returns
-    ((a, b, c, d) with the normal up, the 2 cm inlier mask) or None."""
+    (a, b, c, d) with the normal up, or None."""
     normal, d = np.array([0.0, 0.0, 1.0]), -float(np.median(near[:, 2]))
     for threshold in (0.05, 0.03, 0.02, 0.02, 0.02):
         inliers = near[np.abs(near @ normal + d) < threshold]
@@ -157,7 +157,7 @@ def _fit_plane(near: np.ndarray, min_points: int) -> tuple[np.ndarray, np.ndarra
         normal = np.linalg.svd(inliers - centre, full_matrices=False)[2][2]
         normal = normal if normal[2] > 0 else -normal
         d = -float(normal @ centre)
-    return np.array([*normal, d]), np.abs(near @ normal + d) < 0.02
+    return np.array([*normal, d])
 
 
 def floor_planes(
@@ -185,16 +185,17 @@ def floor_planes(
     near = p[(p[:, 2] < below) & (np.hypot(p[:, 0], p[:, 1]) < radius)]
     planes: list[np.ndarray] = []
     while len(planes) < max_planes and len(near) >= min_points:
-        fit = _fit_plane(near, min_points)
-        if fit is None:
+        plane = _fit_plane(near, min_points)
+        if plane is None:
             break
-        plane, inliers = fit
-        rmse = math.sqrt(float(np.mean((near[inliers] @ plane[:3] + plane[3]) ** 2)))
+        residual = near @ plane[:3] + plane[3]
+        inliers = np.abs(residual) < 0.02
+        rmse = math.sqrt(float(np.mean(residual[inliers] ** 2)))
         if (
             inliers.sum() >= min_points
             and rmse <= max_rmse
             and plane[2] >= math.cos(math.radians(max_tilt_deg))
         ):
             planes.append(plane)
-        near = near[np.abs(near @ plane[:3] + plane[3]) >= 0.05]
+        near = near[np.abs(residual) >= 0.05]
     return planes
