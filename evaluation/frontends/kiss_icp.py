@@ -17,16 +17,19 @@ the robot starts at rest, so both cost the few millimetres it can move in its fi
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 from kiss_icp.config import load_config
 from kiss_icp.kiss_icp import KissICP
+from scipy.spatial.transform import Rotation
 
 from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.loam.deskew import ImuRotation
 from slamgym.evaluation.frontends.wheel import WheelOdometry
 
-PREDICTIONS = ("constant-velocity", "wheel")
+PREDICTIONS = ("constant-velocity", "wheel", "wheel-imu")
 
 
 class KissIcpFrontend(Frontend):
@@ -46,7 +49,10 @@ class KissIcpFrontend(Frontend):
 
     Two options, off by default (the benchmark's ``kiss-icp`` is the package as it is):
     ``prediction="wheel"`` replaces KISS-ICP's constant-velocity motion (used both to deskew the
-    scan and as ICP's initial guess) by the encoders' motion over the revolution;
+    scan and as ICP's initial guess) by the encoders' motion over the revolution, and
+    ``prediction="wheel-imu"`` by the gyro's rotation over it with the encoders' distance along
+    the half-way heading (the planar guess has no pitch: climbing Ramp15's foot with it, ICP
+    lagged, 7.5 deg of the 15 and 0.3 m behind, until the slope's end);
     ``crop_below`` (m, base_link z) drops the points below that height before registration.
     Both target one failure, measured on a recorded SymmetricCorridor lap: the robot starts from
     rest, and the rings the VLP-16 draws on the flat floor move with it, so ICP finds "standing
@@ -96,7 +102,10 @@ class KissIcpFrontend(Frontend):
         self._T_bl_inv = np.linalg.inv(self._T_bl)
         self._pose = np.eye(4)
         self._wheel = None
-        if self.prediction == "wheel":
+        if self.prediction in ("wheel", "wheel-imu"):
+            if self.prediction == "wheel-imu" and "imu" not in spec.extrinsics:
+                raise KeyError("kiss-icp with prediction='wheel-imu' needs the IMU's extrinsic")
+            self._R_bi = np.asarray(spec.extrinsics.get("imu", np.eye(4)), dtype=float)[:3, :3]
             self._wheel = WheelOdometry()
             self._wheel.reset(spec)
             self._wheel_prev = np.eye(4)
@@ -114,10 +123,28 @@ class KissIcpFrontend(Frontend):
             points, times = points[keep], times[keep]
         if self._wheel is not None:  # the encoders' motion over this revolution, lidar frame
             step = np.linalg.inv(wheel_prev) @ self._wheel_prev
+            if self.prediction == "wheel-imu":
+                step = self._with_gyro(step, obs)
             self.odometry.last_delta = self._T_bl_inv @ step @ self._T_bl
         self.odometry.register_frame(points, times / self.spec.lidar_period)
         self._pose = self._T_bl @ self.odometry.last_pose @ self._T_bl_inv
         return self._pose.copy()
+
+    def _with_gyro(self, step: np.ndarray, obs: dict[str, Any]) -> np.ndarray:
+        """The encoders' planar ``step`` (base_link) with the gyro's 3-D rotation over the
+        revolution and the encoders' distance along its half-way heading."""
+        if "imu" not in obs:
+            raise KeyError("kiss-icp with prediction='wheel-imu' needs obs['imu'] (K, 10)")
+        imu = np.asarray(obs["imu"], dtype=float)
+        if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
+            raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
+        spec = self.spec
+        R = ImuRotation(imu[:, :3] @ self._R_bi.T, 1.0 / spec.imu_rate_hz, spec.lidar_period).end
+        half = Rotation.from_rotvec(Rotation.from_matrix(R).as_rotvec() / 2.0)
+        out = np.eye(4)
+        out[:3, :3] = R
+        out[:3, 3] = math.copysign(np.linalg.norm(step[:2, 3]), step[0, 3]) * half.apply([1, 0, 0])
+        return out
 
     def config(self) -> dict[str, Any]:
         out = {"name": self.name, "kiss_icp": self._cfg.model_dump()}

@@ -3,7 +3,8 @@ seed's chapter 5 names).
 
 Per observation the odometry front-end (a registry name, ``kiss-icp`` by default, or a
 :class:`Frontend`; ``odometry_options`` are its keyword arguments, by default for ``kiss-icp``
-the encoders' motion guess and the floor cropped below 0.15 m, ``{}`` for the plain one) gives
+the encoders' and gyro's motion guess and the floor cropped below 0.15 m, ``{}`` for the plain
+one) gives
 odom<-base_link; the scan is deskewed with that motion and buffered.
 Every ``keyframe_distance`` m / ``keyframe_angle`` of odometry motion a keyframe is made: a
 pose-graph node linked to the previous one by the odometry's relative pose, with a submap (the
@@ -57,27 +58,34 @@ Huber-robust. KISS-ICP has no gravity: on the flat Static floor it pitches by ~1
 straight (z 0.64 m off by then), and the SE(3) alignment of the ATE turns that into ~0.5 m at the
 start. ``"off"`` drops them (e.g. for observations without ``imu``).
 
-Ground motion (``ground=True``): each odometry factor's vertical translation is replaced by
-:func:`.pgo.keyframes.ground_motion`'s, the rise of the chord a wheeled robot drives along its
-heading (0 on a level floor, the climb on a ramp), with sigma ``ground_sigma_z0`` +
-``ground_sigma_z_per_m`` x step. With the floor cropped from its odometry's scans nothing else
-holds z: over two Static laps z then wanders by up to 0.38 m (ATE 0.120 m against KISS-ICP's
-0.049, whose z error is a rigid tilt the SE(3) alignment removes); with these factors 0.100,
-z still the largest part (RMS 0.097 m, x / y 0.014 / 0.020): z integrates the pitch error. The
-floor levels below hold it (two Static laps: ATE 0.038 m, z RMS 0.030).
+Ground motion (``ground=True``): scan by scan, the odometry's step keeps its rotation and x / y
+and its rise becomes :func:`.pgo.keyframes.ground_motion`'s, that of the chord a wheeled robot
+drives along its heading (0 on a level floor, the climb on a slope); the keyframe step of these
+is the odometry factor, z sigma ``ground_sigma_z0`` + ``ground_sigma_z_per_m`` x step. Per scan,
+because the chord is exact only for a constant pitch rate: taken per keyframe step it gave half
+the rise onto Ramp30's foot. While the robot pitches faster than ``ground_max_pitch_rate_deg``
+it turns about a wheel's contact, not along its heading, and the odometry's own rise is kept.
+With the floor cropped from the odometry's scans its z jitters by up to 7 cm from one scan to
+the next (measured on Ramp15) and drifts (z wandered 0.38 m over two Static laps).
 
-Floor levels (``floor=True``, LeGO-LOAM's ground step): each keyframe's submap gives its
-ground-like planes (:func:`.pgo.keyframes.floor_planes`: the floor it stands on and, from a
-ramp's deck, the hall floor below). A plane that is level by the keyframe's graph rotation
-(``floor_match_deg``) belongs to the floor level whose height it predicts within
-``floor_match_m`` (the z error a ramp's transitions leave, well under the 0.55 m of Ramp15's
-deck), else starts a new level; on a known level it gives the keyframe's height
-(``floor_sigma_d`` m, Huber) and, by its normal, its tilt (``floor_sigma_deg``). The hall floor,
-seen from keyframe 0, then holds every keyframe's height, so z no longer integrates the pitch
-error (the odometry's scans have no floor, the IMU's tilt is off by tenths of a degree).
+Floor levels (``floor=True``, LeGO-LOAM's ground step): each scan's ground-like planes
+(:func:`.pgo.keyframes.floor_planes`: the floor it stands on and, from a ramp's deck, the hall
+floor below), fitted in that scan's own frame (a submap, assembled with the odometry's jittery
+z, put the floor 0.125-0.217 m below a base_link that stood 0.16 m above it). At a keyframe, a
+plane that is level by its graph rotation (``floor_match_deg``) belongs to the floor level whose
+height it predicts within ``floor_match_m`` (the z error a ramp's transitions leave, well under
+the 0.55 m of Ramp15's deck); if none, and base_link stands on it (its height over it that of
+keyframe 0 over the hall floor, to 3 cm), it starts a new level; a pallet's top 0.16 m up seen
+from the floor never does. On a known level it gives the keyframe's height (``floor_sigma_d``
+m, Huber) and, by its normal, its tilt (``floor_sigma_deg``). The hall floor, seen from
+keyframe 0, then holds every keyframe's height, so z does not integrate the pitch error (the
+odometry's scans have no floor, the IMU's tilt is off by tenths of a degree).
 
-Output (causal): the latest keyframe's optimised pose composed with the odometry since it.
-Past outputs are not revised; :meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
+Output (causal): the latest keyframe's optimised pose composed with the (ground-motion)
+odometry since it; with ``floor_output``, on a known level it is moved along "up" to the height
+this scan's floor plane gives (one Static lap with ``ground=False``: ATE 0.021 m, z RMS 0.010,
+against 0.036 / 0.030 without it). Past outputs are not revised;
+:meth:`SlamgymPgo.keyframe_poses` has the optimised ones.
 """
 
 from __future__ import annotations
@@ -87,6 +95,7 @@ from collections import deque
 from typing import Any
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
 from slamgym.evaluation.frontends.pgo.graph import PoseGraph
@@ -108,7 +117,7 @@ WHEEL_MODES = ("off", "degenerate", "always")
 ATTITUDE_MODES = ("off", "imu")
 # KISS-ICP as pgo's odometry: the encoders' guess and no floor (its corridor-start stall, see
 # KissIcpFrontend); the attitude factors hold the tilt and z the floor no longer does
-DEFAULT_ODOMETRY_OPTIONS = {"kiss-icp": {"prediction": "wheel", "crop_below": 0.15}}
+DEFAULT_ODOMETRY_OPTIONS = {"kiss-icp": {"prediction": "wheel-imu", "crop_below": 0.15}}
 _UP = np.array([0.0, 0.0, 1.0])
 
 
@@ -162,11 +171,13 @@ class SlamgymPgo(Frontend):
         ground: bool = True,
         ground_sigma_z0: float = 0.002,
         ground_sigma_z_per_m: float = 0.005,
+        ground_max_pitch_rate_deg: float = 5.0,
         floor: bool = True,
         floor_sigma_deg: float = 0.2,
         floor_sigma_d: float = 0.01,
         floor_match_deg: float = 2.0,
         floor_match_m: float = 0.15,
+        floor_output: bool = True,
         min_scan_fraction: float = 0.5,
         checks: Checks | None = None,
     ) -> None:
@@ -192,6 +203,7 @@ class SlamgymPgo(Frontend):
             ("loop_sigma_r", loop_sigma_r),
             ("attitude_sigma_deg", attitude_sigma_deg),
             ("ground_sigma_z0", ground_sigma_z0),
+            ("ground_max_pitch_rate_deg", ground_max_pitch_rate_deg),
             ("floor_sigma_deg", floor_sigma_deg),
             ("floor_sigma_d", floor_sigma_d),
             ("floor_match_deg", floor_match_deg),
@@ -232,11 +244,13 @@ class SlamgymPgo(Frontend):
             "ground": bool(ground),
             "ground_sigma_z0": float(ground_sigma_z0),
             "ground_sigma_z_per_m": float(ground_sigma_z_per_m),
+            "ground_max_pitch_rate_deg": float(ground_max_pitch_rate_deg),
             "floor": bool(floor),
             "floor_sigma_deg": float(floor_sigma_deg),
             "floor_sigma_d": float(floor_sigma_d),
             "floor_match_deg": float(floor_match_deg),
             "floor_match_m": float(floor_match_m),
+            "floor_output": bool(floor_output),
             "min_scan_fraction": float(min_scan_fraction),
         }
         if not 0 <= min_scan_fraction < 1:
@@ -280,6 +294,10 @@ class SlamgymPgo(Frontend):
         self.keyframes: list[Keyframe] = []
         self._clouds: list = []
         self._prev_odom: np.ndarray | None = None
+        self._ground: np.ndarray | None = None  # the odometry with its z rebuilt scan by scan
+        self._prev_time = 0.0
+        self._planes: list[np.ndarray] = []  # the latest buffered scan's floor planes
+        self._stand_d: float | None = None  # base_link's height over the floor it stands on
         self._path = 0.0
         self._counts: deque = deque(maxlen=50)  # recent scans' point counts
         self._scans = 0  # scans with points so far
@@ -318,10 +336,14 @@ class SlamgymPgo(Frontend):
             self._wheel_pose = self.wheel.update(obs, time)
         points, times, _ = self.spec.lidar_points(obs["lidar"])
         if len(points) == 0 and not self._counts:  # the reset observation has no revolution yet
-            self._prev_odom = odom
+            self._prev_odom = self._ground = odom
+            self._prev_time = float(time)
             return self._output(odom)
         p = self.params
         prev = self._prev_odom if self._prev_odom is not None else odom
+        if self._ground is None:
+            self._ground, self._prev_time = odom, float(time)
+        self._ground = self._ground @ self._ground_step(np.linalg.inv(prev) @ odom, time)
         self._path += moved(prev, odom)[0]
         self._scans += 1
         if self._counts and len(points) < p["min_scan_fraction"] * np.median(self._counts):
@@ -330,10 +352,15 @@ class SlamgymPgo(Frontend):
             self._sparse_until = self._scans + p["submap_scans"]
             self._sparse_since_keyframe = True
             self.stats["sparse"] += 1
+            self._planes = []
         else:
             base = points @ self._T_bl[:3, :3].T + self._T_bl[:3, 3]
             fraction = np.clip(times / self.spec.lidar_period, 0.0, 1.0)
-            self.buffer.add(deskew(base, fraction, np.linalg.inv(prev) @ odom), odom)
+            scan = deskew(base, fraction, np.linalg.inv(prev) @ odom)
+            self.buffer.add(scan, odom)
+            # the floor from this scan alone, in its own frame: with the floor cropped the
+            # odometry's z jitters by up to 7 cm between scans and a submap smears it as much
+            self._planes = floor_planes(scan) if p["floor"] else []
         self._counts.append(len(points))
         self._prev_odom = odom
         if not self.keyframes:
@@ -385,13 +412,49 @@ class SlamgymPgo(Frontend):
             raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
         return imu[-1, 6:10].copy()
 
+    def _ground_step(self, step: np.ndarray, time: float) -> np.ndarray:
+        """One scan's odometry step with its rise rebuilt by :func:`ground_motion`, except
+        while the robot pitches faster than ``ground_max_pitch_rate_deg``: then it turns about a
+        wheel's contact (the front wheels climbing a ramp's foot), not along its heading, and
+        the scan matcher's own rise is kept (on Ramp30's foot the chord gave half the 0.42 m)."""
+        dt, self._prev_time = time - self._prev_time, time
+        if not self.params["ground"]:
+            return step
+        rate = abs(Rotation.from_matrix(step[:3, :3]).as_rotvec()[1]) / max(dt, 1e-6)
+        if rate > math.radians(self.params["ground_max_pitch_rate_deg"]):
+            return step
+        return ground_motion(step)
+
     def _output(self, odom: np.ndarray) -> np.ndarray:
         if self.keyframes:
             kf = self.keyframes[-1]
-            self._pose = self.graph.pose(kf.id) @ np.linalg.inv(kf.odom) @ odom
+            self._pose = self.graph.pose(kf.id) @ np.linalg.inv(kf.extra["ground"]) @ self._ground
+            if self.params["floor_output"]:
+                self._pose = self._on_floor(self._pose)
         else:
             self._pose = odom
         return self._pose.copy()
+
+    def _stands_on(self, plane: np.ndarray) -> bool:
+        """Whether ``plane`` is the one base_link stands on (at keyframe 0's height over it):
+        only those start a level, so a pallet's top seen from the floor never becomes one."""
+        return self._stand_d is not None and abs(float(plane[3]) - self._stand_d) < 0.03
+
+    def _on_floor(self, pose: np.ndarray) -> np.ndarray:
+        """``pose`` moved along "up" to the height this scan's floor plane gives it on a known
+        level (LeGO-LOAM's ground step, at scan rate): between keyframes the odometry's z
+        jitters by centimetres (its floor is cropped), the floor under the robot does not."""
+        p = self.params
+        up = self._up_odom if self._up_odom is not None else _UP
+        for plane in sorted(self._planes, key=lambda m: abs(m[3] - (self._stand_d or 0.0))):
+            level, height = self.graph.match_level(
+                pose, plane, up, math.radians(p["floor_match_deg"]), p["floor_match_m"]
+            )
+            if level is not None:
+                out = pose.copy()
+                out[:3, 3] += (self.graph.levels()[level] - height) * up
+                return out
+        return pose
 
     def _add_keyframe(self, odom: np.ndarray, time: float) -> None:
         p = self.params
@@ -407,9 +470,8 @@ class SlamgymPgo(Frontend):
             st = p["odom_sigma_t0"] + p["odom_sigma_t_per_m"] * step
             sr = p["odom_sigma_r0"] + p["odom_sigma_r_per_m"] * step
             info = np.diag([sr**-2] * 3 + [st**-2] * 3)
-            relative = np.linalg.inv(last.odom) @ odom
+            relative = np.linalg.inv(last.extra["ground"]) @ self._ground
             if p["ground"]:
-                relative = ground_motion(relative)
                 sz = p["ground_sigma_z0"] + p["ground_sigma_z_per_m"] * step
                 info[5, 5] = sz**-2
             extra = []
@@ -435,7 +497,9 @@ class SlamgymPgo(Frontend):
                 self.stats["attitude"] += 1
         up = self._up_odom if self._up_odom is not None else _UP
         level_sigmas = [math.radians(p["floor_sigma_deg"]), p["floor_sigma_d"]]
-        for plane in floor_planes(points) if p["floor"] else ():
+        if self._planes and self._stand_d is None:  # keyframe 0 stands on the hall floor
+            self._stand_d = float(self._planes[0][3])
+        for plane in self._planes:
             level = self.graph.observe_level(
                 k,
                 plane,
@@ -443,10 +507,11 @@ class SlamgymPgo(Frontend):
                 level_sigmas,
                 max_angle=math.radians(p["floor_match_deg"]),
                 max_distance=p["floor_match_m"],
+                create=self._stands_on(plane),
             )
             self.stats["floor"] += level is not None
         kf = Keyframe(k, float(time), odom.copy(), points, self._path)
-        kf.extra.update(wheel=self._wheel_pose.copy(), ratio=ratio)
+        kf.extra.update(wheel=self._wheel_pose.copy(), ratio=ratio, ground=self._ground.copy())
         self.keyframes.append(kf)
         self._clouds.append(pcd)
         self.database.add(k, self.scan_context.describe(points))

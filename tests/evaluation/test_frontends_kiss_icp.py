@@ -209,3 +209,26 @@ def test_corridor_start_stall_and_its_cure():
     assert driven > 2.5  # measured 2.92 m
     assert reported["plain"] < 0.5 * driven  # measured 0.28 m
     assert abs(reported["cured"] - driven) < 0.1 * driven  # measured 2.74 m
+
+
+def test_wheel_imu_guess_pitches_with_the_gyro():
+    """Onto a ramp's foot: the encoders give 0.07 m ahead and no pitch, the gyro 0.5 rad/s of
+    pitch-up (negative about y) over the 0.1 s revolution. The guess turns by the gyro's 2.9 deg
+    and moves the encoders' distance along the half-way heading, so it rises; the planar one
+    does not."""
+    fe = make_frontend("kiss-icp", prediction="wheel-imu", crop_below=0.15)
+    fe.reset(FrontendSpec.nominal({"lidar": T_BL, "imu": np.eye(4)}, _points))
+    step = np.eye(4)
+    step[0, 3] = 0.07
+    imu = np.zeros((20, 10))
+    imu[:, 1] = -0.5
+    imu[:, 6] = 1.0
+    guess = fe._with_gyro(step, {"imu": imu})
+    pitch = math.degrees(math.asin(-guess[2, 0]))
+    assert pitch == pytest.approx(-math.degrees(0.05), abs=0.01)
+    assert np.linalg.norm(guess[:3, 3]) == pytest.approx(0.07, abs=1e-9)
+    assert guess[2, 3] == pytest.approx(0.07 * math.sin(0.025), abs=1e-4)
+    with pytest.raises(KeyError, match="obs\\['imu'\\]"):
+        fe._with_gyro(step, {})
+    with pytest.raises(KeyError, match="IMU's extrinsic"):
+        fe.reset(FrontendSpec.nominal({"lidar": T_BL}, _points))

@@ -19,7 +19,7 @@ def test_registry_config_and_bad_arguments():
     cfg = json.loads(json.dumps(fe.config()))
     assert cfg["name"] == "slamgym-pgo" and cfg["odometry"] == "kiss-icp"
     assert cfg["odometry_config"]["name"] == "kiss-icp"
-    assert cfg["odometry_config"]["prediction"] == "wheel"
+    assert cfg["odometry_config"]["prediction"] == "wheel-imu"
     assert cfg["odometry_config"]["crop_below"] == 0.15
     assert cfg["wheel"] == "degenerate" and cfg["keyframe_distance"] == 1.5
     assert make_frontend("slamgym-pgo", odometry="wheel").config()["odometry"] == "wheel"
@@ -91,13 +91,14 @@ def test_static_episode_scores_closures():
     worst = {k: np.abs(v).max() for k, v in pitch.items()}
     assert worst["kiss-icp"] > 1.0  # measured 1.51 deg on this level floor
     assert worst["pgo-imu"] < 0.5 * worst["kiss-icp"]  # measured 0.47 deg
-    # the floor level holds height and tilt: one level, seen from every keyframe
+    # the floor level holds height and tilt: one level, seen from every keyframe (some see it
+    # twice: the floor peeled off in two parts)
     full = fes["pgo"]
-    assert full.stats["floor"] == full.stats["keyframes"] and len(full.graph.levels()) == 1
+    assert full.stats["floor"] >= full.stats["keyframes"] and len(full.graph.levels()) == 1
     gt, _ = env.trajectories()
     rise = gt.poses[:, 2, 3] - gt.poses[0, 2, 3]
     z_err = {k: np.abs(est[k].poses[:, 2, 3] - rise).max() for k in ("kiss-icp", "pgo")}
     assert z_err["kiss-icp"] > 0.07  # measured 0.107 m in 9 m
-    assert z_err["pgo"] < 0.4 * z_err["kiss-icp"]  # measured 0.023 m
+    assert z_err["pgo"] < 0.15 * z_err["kiss-icp"]  # measured 0.006 m
     assert record["ate_m"] < 0.5
     assert isinstance(FrontendSpec.from_env(env), FrontendSpec)

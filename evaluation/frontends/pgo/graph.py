@@ -28,6 +28,18 @@ def _sigmas(sigmas) -> np.ndarray:
     return s
 
 
+def _plane(measured) -> np.ndarray:
+    m = np.asarray(measured, dtype=float).reshape(-1)
+    if m.shape != (4,) or not np.all(np.isfinite(m)) or abs(np.linalg.norm(m[:3]) - 1) > 1e-6:
+        raise GraphError(f"plane {measured!r}; expected (a, b, c, d) with a unit normal")
+    return m
+
+
+def _unit(v) -> np.ndarray:
+    n = np.asarray(v, dtype=float).reshape(3)
+    return n / np.linalg.norm(n)
+
+
 class PoseGraph:
     """Keyframe pose graph. ``huber_k``: the loop kernel's threshold in whitened units (sigmas);
     ``relinearize_threshold``: iSAM2's (rad / m); ``loop_iterations``: extra iSAM2 updates
@@ -140,40 +152,54 @@ class PoseGraph:
         sigmas,
         max_angle: float = np.radians(2.0),
         max_distance: float = 0.15,
+        create: bool = True,
     ) -> int | None:
         """Keyframe ``k`` measured a ground-like plane, ``measured`` = (a, b, c, d) in its own
         frame (unit normal up, a x + b y + c z + d = 0). A plane that is level in the odom frame
         (its normal, rotated by k's estimate, within ``max_angle`` rad of ``up``) is a floor
         level: the one whose height along ``up`` is within ``max_distance`` m of what k's
-        estimate predicts (the nearest), else a new level at that height. On a known level the
-        plane gives k's height (``sigmas[1]`` m, Huber) and, through its normal, k's tilt
-        (an attitude factor, ``sigmas[0]`` rad). Returns the level's index, or None for a plane
-        that is not level (a ramp's slope: the ground-motion factor covers those).
+        estimate predicts (the nearest), else, if ``create``, a new level at that height. On a
+        known level the plane gives k's height (``sigmas[1]`` m, Huber) and, through its normal,
+        k's tilt (an attitude factor, ``sigmas[0]`` rad). Returns the level's index, or None for
+        a plane that is not level (a ramp's slope) or not a level yet.
 
         Unary factors, not plane landmarks: a landmark seen from every keyframe joins them all
         in one clique (iSAM2's fill-in), and with GTSAM's OrientedPlane3 landmarks the graph's
         yaw drifted 1.2 deg in 60 s on a Static lap without any closure."""
         self._check(k)
-        m = np.asarray(measured, dtype=float).reshape(-1)
-        if m.shape != (4,) or not np.all(np.isfinite(m)) or abs(np.linalg.norm(m[:3]) - 1) > 1e-6:
-            raise GraphError(f"plane {measured!r}; expected (a, b, c, d) with a unit normal")
         s = np.asarray(sigmas, dtype=float).reshape(-1)
         if s.shape != (2,) or not np.all(np.isfinite(s)) or np.any(s <= 0):
             raise GraphError(f"level sigmas = {sigmas!r}; expected 2 positive numbers (rad, m)")
-        n = np.asarray(up, dtype=float).reshape(3)
-        n = n / np.linalg.norm(n)
-        X = self._estimate[k]
+        m, n = _plane(measured), _unit(up)
+        level, height = self.match_level(self._estimate[k], m, n, max_angle, max_distance)
+        if level is None and height is not None and create:
+            self._levels.append(height)
+            return len(self._levels) - 1
+        if level is not None:
+            self._add_height(k, n, self._levels[level] + float(m[3]), float(s[1]))
+            self.add_attitude(k, n, m[:3], float(s[0]))
+        return level
+
+    def match_level(
+        self,
+        pose: np.ndarray,
+        measured,
+        up,
+        max_angle: float = np.radians(2.0),
+        max_distance: float = 0.15,
+    ) -> tuple[int | None, float | None]:
+        """Which floor level a plane ``measured`` from odom<-base_link ``pose`` is (see
+        :meth:`observe_level`; no factor is added): (index or None, the plane's height along
+        ``up`` as ``pose`` predicts it, or None when the plane is not level)."""
+        m, n = _plane(measured), _unit(up)
+        X = np.asarray(pose, dtype=float)
         if float(np.arccos(np.clip((X[:3, :3] @ m[:3]) @ n, -1.0, 1.0))) > max_angle:
-            return None
+            return None, None
         height = float(n @ X[:3, 3]) - float(m[3])  # the floor's height along up
         gaps = [abs(height - h) for h in self._levels]
         if not gaps or min(gaps) > max_distance:
-            self._levels.append(height)
-            return len(self._levels) - 1
-        i = int(np.argmin(gaps))
-        self._add_height(k, n, self._levels[i] + float(m[3]), float(s[1]))
-        self.add_attitude(k, n, m[:3], float(s[0]))
-        return i
+            return None, height
+        return int(np.argmin(gaps)), height
 
     def levels(self) -> list[float]:
         """The floor levels' heights along ``up`` (m, odom frame), in the order first seen."""

@@ -171,6 +171,14 @@ def test_a_second_floor_level_and_a_slope():
     assert g.levels() == [pytest.approx(-0.16), pytest.approx(0.34)]
     slope = [math.sin(math.radians(15)), 0.0, math.cos(math.radians(15)), 0.16]
     assert g.observe_level(1, slope, [0, 0, 1], [0.003, 0.01]) is None
+    # a pallet's top 0.16 m above the floor, seen from keyframe 0: not where it stands, so it
+    # starts no level (create=False), and match_level reads planes without adding factors
+    top = [0, 0, 1, 0.0]
+    assert g.match_level(g.pose(0), top, [0, 0, 1]) == (None, pytest.approx(0.0))
+    assert g.observe_level(0, top, [0, 0, 1], [0.003, 0.01], create=False) is None
+    assert len(g.levels()) == 2
+    assert g.match_level(g.pose(1), [0, 0, 1, 0.2], [0, 0, 1]) == (1, pytest.approx(0.3))
+    assert g.match_level(g.pose(1), slope, [0, 0, 1]) == (None, None)
     with pytest.raises(GraphError, match="unit normal"):
         g.observe_level(1, [0, 0, 2, 0.16], [0, 0, 1], [0.003, 0.01])
     with pytest.raises(GraphError, match="level sigmas"):

@@ -132,3 +132,33 @@ def test_no_keyframe_while_a_sparse_scan_has_the_odometry_jumping(world):
     assert np.abs(poses[:, 1, 3]).max() < 0.05  # the path is the odom frame's x axis
     with pytest.raises(ValueError, match="min_scan_fraction = 1.5"):
         SlamgymPgo(odometry=SimulatedOdometry(), min_scan_fraction=1.5)
+
+
+def test_floor_holds_z_against_an_odometry_whose_z_jitters(world):
+    """KISS-ICP with its floor cropped jitters by up to 7 cm in z from scan to scan. The floor
+    is fitted in each scan's own frame, not in a submap the jitter smears, so keyframes keep z
+    to millimetres; and on a known level every output stands on the floor, so even with the
+    odometry's own z between keyframes (``ground=False``) the outputs do too."""
+    truth = world.path([(-6, -1), (6, -1), (6, 4)], step=0.2)
+    jitter = np.random.default_rng(1).uniform(-0.05, 0.05, len(truth))
+    odometry = [T.copy() for T in truth]
+    for T, dz in zip(odometry, jitter):
+        T[2, 3] += dz
+    spec = FrontendSpec.nominal({"lidar": world.T_BL}, world.points_of)
+
+    def run(**kw):
+        fe = SlamgymPgo(odometry=SimulatedOdometry(), wheel="off", attitude="off", **kw)
+        fe.reset(spec)
+        rng = np.random.default_rng(0)
+        est = [
+            fe.update({"lidar": world.cast(T, rng=rng), "odometry": odo}, 0.1 * (k + 1))
+            for k, (T, odo) in enumerate(zip(truth, odometry))
+        ]
+        return fe, np.abs(np.array(est)[:, 2, 3]).max()
+
+    fe, worst = run()
+    assert fe.graph.levels() == pytest.approx([-0.1], abs=0.003)  # the room's floor
+    assert np.abs(fe.keyframe_poses()[1][:, 2, 3]).max() < 0.005
+    assert worst < 0.01
+    assert run(ground=False)[1] < 0.01
+    assert run(ground=False, floor_output=False)[1] > 0.04  # the odometry's jitter shows
