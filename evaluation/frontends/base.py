@@ -104,3 +104,14 @@ class Frontend(abc.ABC):
     @abc.abstractmethod
     def config(self) -> dict[str, Any]:
         """The resolved configuration as plain JSON-able data, to store next to results."""
+
+
+def imu_samples(obs: dict[str, Any], missing: str) -> np.ndarray:
+    """``obs["imu"]`` as a (K >= 1, 10) float array (gyro xyz, accel xyz, quaternion wxyz).
+    ``missing``: the KeyError's message when the observation has none."""
+    if "imu" not in obs:
+        raise KeyError(missing)
+    imu = np.asarray(obs["imu"], dtype=np.float64)
+    if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
+        raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
+    return imu

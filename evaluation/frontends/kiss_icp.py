@@ -25,7 +25,7 @@ from kiss_icp.config import load_config
 from kiss_icp.kiss_icp import KissICP
 from scipy.spatial.transform import Rotation
 
-from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.base import Frontend, FrontendSpec, imu_samples
 from slamgym.evaluation.frontends.loam.deskew import ImuRotation
 from slamgym.evaluation.frontends.wheel import WheelOdometry
 
@@ -102,10 +102,11 @@ class KissIcpFrontend(Frontend):
         self._T_bl_inv = np.linalg.inv(self._T_bl)
         self._pose = np.eye(4)
         self._wheel = None
-        if self.prediction in ("wheel", "wheel-imu"):
-            if self.prediction == "wheel-imu" and "imu" not in spec.extrinsics:
+        if self.prediction == "wheel-imu":
+            if "imu" not in spec.extrinsics:
                 raise KeyError("kiss-icp with prediction='wheel-imu' needs the IMU's extrinsic")
-            self._R_bi = np.asarray(spec.extrinsics.get("imu", np.eye(4)), dtype=float)[:3, :3]
+            self._R_bi = np.asarray(spec.extrinsics["imu"], dtype=float)[:3, :3]  # base<-imu
+        if self.prediction in ("wheel", "wheel-imu"):
             self._wheel = WheelOdometry()
             self._wheel.reset(spec)
             self._wheel_prev = np.eye(4)
@@ -133,11 +134,7 @@ class KissIcpFrontend(Frontend):
     def _with_gyro(self, step: np.ndarray, obs: dict[str, Any]) -> np.ndarray:
         """The encoders' planar ``step`` (base_link) with the gyro's 3-D rotation over the
         revolution and the encoders' distance along its half-way heading."""
-        if "imu" not in obs:
-            raise KeyError("kiss-icp with prediction='wheel-imu' needs obs['imu'] (K, 10)")
-        imu = np.asarray(obs["imu"], dtype=float)
-        if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
-            raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
+        imu = imu_samples(obs, "kiss-icp with prediction='wheel-imu' needs obs['imu'] (K, 10)")
         spec = self.spec
         R = ImuRotation(imu[:, :3] @ self._R_bi.T, 1.0 / spec.imu_rate_hz, spec.lidar_period).end
         half = Rotation.from_rotvec(Rotation.from_matrix(R).as_rotvec() / 2.0)

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from slamgym.evaluation.frontends.base import imu_samples
 from slamgym.evaluation.frontends.lidar import Deskew, LidarOdometry
 from slamgym.evaluation.frontends.loam import optimization as opt
 from slamgym.evaluation.frontends.loam.deskew import ImuRotation
@@ -40,11 +41,7 @@ class LidarInertialOdometry(LidarOdometry):
     name = "lidar-inertial"
 
     def _motion_model(self, obs: dict[str, Any]) -> tuple[np.ndarray, Deskew]:
-        if "imu" not in obs:
-            raise KeyError("lidar-inertial needs obs['imu'] ((K, 10) gyro, accel, quaternion)")
-        imu = np.asarray(obs["imu"], dtype=np.float64)
-        if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
-            raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
+        imu = imu_samples(obs, "lidar-inertial needs obs['imu'] ((K, 10) gyro, accel, quaternion)")
         spec = self.spec
         R_bi = np.asarray(spec.extrinsics["imu"], dtype=float)[:3, :3]  # base_link <- imu
         rot = ImuRotation(imu[:, :3] @ R_bi.T, 1.0 / spec.imu_rate_hz, spec.lidar_period)

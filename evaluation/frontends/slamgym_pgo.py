@@ -97,7 +97,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.base import Frontend, FrontendSpec, imu_samples
 from slamgym.evaluation.frontends.pgo.graph import PoseGraph
 from slamgym.evaluation.frontends.pgo.keyframes import (
     Keyframe,
@@ -343,7 +343,8 @@ class SlamgymPgo(Frontend):
         prev = self._prev_odom if self._prev_odom is not None else odom
         if self._ground is None:
             self._ground, self._prev_time = odom, float(time)
-        self._ground = self._ground @ self._ground_step(np.linalg.inv(prev) @ odom, time)
+        dt, self._prev_time = time - self._prev_time, float(time)
+        self._ground = self._ground @ self._ground_step(np.linalg.inv(prev) @ odom, dt)
         self._path += moved(prev, odom)[0]
         self._scans += 1
         if self._counts and len(points) < p["min_scan_fraction"] * np.median(self._counts):
@@ -405,19 +406,14 @@ class SlamgymPgo(Frontend):
     # --- internals -----------------------------------------------------------------------
     def _latest_imu_quat(self, obs: dict[str, Any]) -> np.ndarray:
         """The IMU's own attitude estimate (world<-imu, w x y z) from its latest sample."""
-        if "imu" not in obs:
-            raise KeyError("slamgym-pgo with attitude='imu' needs obs['imu'] (or attitude='off')")
-        imu = np.asarray(obs["imu"], dtype=float)
-        if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
-            raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
-        return imu[-1, 6:10].copy()
+        missing = "slamgym-pgo with attitude='imu' needs obs['imu'] (or attitude='off')"
+        return imu_samples(obs, missing)[-1, 6:10].copy()
 
-    def _ground_step(self, step: np.ndarray, time: float) -> np.ndarray:
+    def _ground_step(self, step: np.ndarray, dt: float) -> np.ndarray:
         """One scan's odometry step with its rise rebuilt by :func:`ground_motion`, except
         while the robot pitches faster than ``ground_max_pitch_rate_deg``: then it turns about a
         wheel's contact (the front wheels climbing a ramp's foot), not along its heading, and
         the scan matcher's own rise is kept (on Ramp30's foot the chord gave half the 0.42 m)."""
-        dt, self._prev_time = time - self._prev_time, time
         if not self.params["ground"]:
             return step
         rate = abs(Rotation.from_matrix(step[:3, :3]).as_rotvec()[1]) / max(dt, 1e-6)
@@ -435,6 +431,10 @@ class SlamgymPgo(Frontend):
             self._pose = odom
         return self._pose.copy()
 
+    def _up(self) -> np.ndarray:
+        """ "Up" in the odom frame: the IMU's at keyframe 0, else base_link's z there."""
+        return self._up_odom if self._up_odom is not None else _UP
+
     def _stands_on(self, plane: np.ndarray) -> bool:
         """Whether ``plane`` is the one base_link stands on (at keyframe 0's height over it):
         only those start a level, so a pallet's top seen from the floor never becomes one."""
@@ -444,8 +444,7 @@ class SlamgymPgo(Frontend):
         """``pose`` moved along "up" to the height this scan's floor plane gives it on a known
         level (LeGO-LOAM's ground step, at scan rate): between keyframes the odometry's z
         jitters by centimetres (its floor is cropped), the floor under the robot does not."""
-        p = self.params
-        up = self._up_odom if self._up_odom is not None else _UP
+        p, up = self.params, self._up()
         for plane in sorted(self._planes, key=lambda m: abs(m[3] - (self._stand_d or 0.0))):
             level, height = self.graph.match_level(
                 pose, plane, up, math.radians(p["floor_match_deg"]), p["floor_match_m"]
@@ -495,7 +494,7 @@ class SlamgymPgo(Frontend):
                 sigma = math.radians(p["attitude_sigma_deg"])
                 self.graph.add_attitude(k, self._up_odom, up, sigma)
                 self.stats["attitude"] += 1
-        up = self._up_odom if self._up_odom is not None else _UP
+        up = self._up()
         level_sigmas = [math.radians(p["floor_sigma_deg"]), p["floor_sigma_d"]]
         if self._planes and self._stand_d is None:  # keyframe 0 stands on the hall floor
             self._stand_d = float(self._planes[0][3])
