@@ -192,10 +192,9 @@ class NavigateEnv(gym.Env):
         self._free_cells = self.free_space.cell_centres()
         self._scan_setup(tuple(float(e) for e in scan_rings_deg))
         # contact classification tables, by geom id
-        self._is_robot = m.geom_group == C.GROUP_ROBOT_COLLISION
-        self._is_static = m.geom_group == C.GROUP_STATIC
+        self._is_robot = (m.geom_group == C.GROUP_ROBOT_COLLISION).tolist()
+        self._is_static = (m.geom_group == C.GROUP_STATIC).tolist()
         self._peds = bool(len(self.sim._ped_mocap))
-        self._ped_mocap = np.asarray(self.sim._ped_mocap, dtype=int)
         if self._peds:
             self._ped_radius = float(
                 max(
@@ -205,6 +204,8 @@ class NavigateEnv(gym.Env):
                     and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
                 )
             )
+            # squared reach of a person's centre that can touch the robot (with float slack)
+            self._ped_reach2 = (self.robot_radius + self._ped_radius + CULL_SLACK) ** 2
 
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
         low = np.concatenate([np.zeros(360), [0.0, -1.0, -1.0, -np.inf, -np.inf]])
@@ -233,6 +234,7 @@ class NavigateEnv(gym.Env):
         pts = np.concatenate(corners)
         self.robot_centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))  # in base_link, m
         self.robot_radius = float(np.linalg.norm(pts - self.robot_centre, axis=1).max())
+        self._robot_centre = self.robot_centre.tolist()
         self._boxes = boxes
         self._box_centre = np.array([c for c, _ in boxes]).reshape(-1, 1, 2)  # (B, 1, 2)
         self._box_half = np.array([h for _, h in boxes]).reshape(-1, 1, 2)
@@ -247,15 +249,45 @@ class NavigateEnv(gym.Env):
         )
         self._dirs_lidar = dirs.reshape(-1, 3)  # (R*360, 3) in the lidar frame
         self._n_rings = len(rings)
+        # [1, direction] per ray: one matmul with [origin, 0; 0, R^T] gives the world rays
+        self._ray_basis = np.hstack([np.ones((len(self._dirs_lidar), 1)), self._dirs_lidar])
+        self._ray_pose = np.zeros((4, 6))
+        self._rays64 = np.empty((len(self._dirs_lidar), 6))
         self._rays = np.empty((len(self._dirs_lidar), 6), dtype=np.float32)
         self._noise_draw = np.empty(len(self._dirs_lidar))
-        self._ring_start = 360 * np.arange(len(rings))[:, None]  # ray index of column 0, per ring
-        self._cull_cols = np.zeros(360, dtype=bool)
-        caster = self.sim.lidar.dynamic
-        self._cull_radius = [float(r) + CULL_SLACK for r in caster._radius]
+        self._cull_cols = np.zeros((len(rings), 360), dtype=bool)  # rays to cast at people
+        self._people_bounds()
         cfg = self.sim.lidar.config
         noise = cfg.range_noise_std if self._scan_noise is None else self._scan_noise
         self._range_limits = (cfg.min_range, cfg.max_range, noise)
+
+    def _people_bounds(self) -> None:
+        """One swept sphere per moving body, along its z axis, holding all its visible geoms.
+
+        Each geom is bounded as :meth:`DynamicCaster.segment_ends` does (a segment and a
+        radius r, in its body's frame); a point of the segment lies at a height in [lo, hi]
+        along the body's z axis and within the farther end's offset from that axis, so the
+        body's segment (0, 0, lo)-(0, 0, hi) with radius max(offset + r) holds the geom. For
+        a person (torso capsule and head sphere on one vertical axis) that is as tight as the
+        capsule: one cull test per person instead of one per geom.
+        """
+        m, caster = self.sim.model, self.sim.lidar.dynamic
+        bounds: dict[int, tuple[float, float, float]] = {}
+        mat = np.empty(9)
+        for g, half, r in zip(caster.geom_ids, caster.half_len, caster.radius):
+            mujoco.mju_quat2Mat(mat, m.geom_quat[g])
+            axis = mat.reshape(3, 3)[:, 2]
+            b = int(m.geom_bodyid[g])
+            lo, hi, radius = bounds.get(b, (math.inf, -math.inf, 0.0))
+            for x, y, z in (m.geom_pos[g] + half * axis, m.geom_pos[g] - half * axis):
+                lo, hi = min(lo, float(z)), max(hi, float(z))
+                radius = max(radius, math.hypot(x, y) + float(r))
+            bounds[b] = (lo, hi, radius)
+        bodies = sorted(bounds)
+        first = bodies[0] if bodies else 0
+        self._ped_body_rows = slice(first, bodies[-1] + 1 if bodies else 0)  # xpos rows to read
+        # (row in that slice, segment's lower and upper height, radius + float slack)
+        self._cull_bodies = [(b - first, *bounds[b][:2], bounds[b][2] + CULL_SLACK) for b in bodies]
 
     # --- Gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -270,17 +302,19 @@ class NavigateEnv(gym.Env):
         sim_seed = int(rng.integers(2**31))
         sim_obs, info = self.sim.reset(seed=sim_seed, options={"start_pose": (*start, yaw)})
         self.goal = goal
+        self._goal_xy = goal.tolist()
         self._steps = 0
         self._path = 0.0
         d = self.sim.data
-        self._wheels = self.sim.encoders.read(d.qpos[self.sim._wheel_qpos])
+        self._wheels = self.sim.encoders.read(d.qpos[self.sim._wheel_qpos]).tolist()
         self._T0 = info["ground_truth"]["pose"].copy()
+        self._xy = self._T0[:2, 3].tolist()
         if self.frontend is not None:
             self.frontend.reset(self._frontend_spec)
             self._odom_base = np.asarray(self.frontend.update(sim_obs, info["time"]), float)
-        self._dist = self._true_distance(self._T0)
+        self._dist = self._true_distance(*self._xy)
         obs, est = self._observe(self._T0, (0.0, 0.0))
-        return obs, self._info(self._T0, est, False, None)
+        return obs, self._info(self._T0, est, self._dist, False, None)
 
     def _draw_task(self, rng: np.random.Generator):
         """A free start pose and a free goal ``goal_distance`` away, by rejection sampling.
@@ -320,28 +354,30 @@ class NavigateEnv(gym.Env):
         w = min(max(a1, -1.0), 1.0) * self._speed[1]
         sim = self.sim
         d = sim.data
-        q = sim._free_qpos
-        xy0 = d.qpos[q : q + 2].copy()
         if self._full_sensing:
             sim_obs = sim.step(np.array([v, w], dtype=np.float32))[0]
         else:
             m = sim.model
             d.ctrl[self._motor_l], d.ctrl[self._motor_r] = wheel_commands(v, w)
-            mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
             if self._peds:
                 # People are kinematic and touch nothing (contype 0), so only where they are
-                # when the scan is cast and the collision test runs (the step's end) matters.
-                sim._place_pedestrians(d.time)
-                mujoco.mj_kinematics(m, d)
+                # when the scan is cast and the collision test runs, the step's end, matters:
+                # placed there now, the substeps' kinematics put their geoms there too.
+                end = d.time
+                for _ in range(C.SUBSTEPS):
+                    end += m.opt.timestep  # the float mj_step's clock will reach
+                sim._place_pedestrians(end)
+            mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
             check_physics(d, sim._warn0)
             sim_obs = {"wheels": sim.encoders.read(d.qpos[sim._wheel_qpos])}
         self._steps += 1
         T = self._pose()
-        moved = T[:2, 3] - xy0
-        self._path += math.sqrt(moved.dot(moved))  # np.linalg.norm's sum, without its overhead
-        wheels = sim_obs["wheels"]
-        (l1, r1), (l0, r0) = wheels.tolist(), self._wheels.tolist()
-        self._wheels = wheels
+        x, y = T[:2, 3].tolist()
+        dx, dy = x - self._xy[0], y - self._xy[1]
+        self._xy = (x, y)
+        self._path += math.sqrt(dx * dx + dy * dy)
+        (l1, r1), (l0, r0) = sim_obs["wheels"].tolist(), self._wheels
+        self._wheels = (l1, r1)
         # wheel rim speeds (m/s), then base_link's linear and angular velocity
         dl = (l1 - l0) * C.WHEEL_RADIUS / C.LIDAR_PERIOD
         dr = (r1 - r0) * C.WHEEL_RADIUS / C.LIDAR_PERIOD
@@ -350,7 +386,7 @@ class NavigateEnv(gym.Env):
             self._odom_base = np.asarray(self.frontend.update(sim_obs, float(d.time)), float)
         obs, est = self._observe(T, vel)
 
-        dist = self._true_distance(T)
+        dist = self._true_distance(x, y)
         w_prog, w_time, r_goal, r_coll = self.weights
         reward = w_prog * (self._dist - dist) - w_time
         self._dist = dist
@@ -366,7 +402,7 @@ class NavigateEnv(gym.Env):
             reward -= r_coll
         terminated = success or hit is not None or tipped
         truncated = self._steps >= self.max_steps and not terminated
-        info = self._info(T, est, success, hit)
+        info = self._info(T, est, dist, success, hit)
         info["tipped_over"] = tipped
         return obs, float(reward), bool(terminated), bool(truncated), info
 
@@ -380,9 +416,10 @@ class NavigateEnv(gym.Env):
         T[:3, 3] = qpos[:3]
         return T
 
-    def _true_distance(self, T: np.ndarray) -> float:
-        gap = T[:2, 3] - self.goal
-        return math.sqrt(gap.dot(gap))  # np.linalg.norm's sum, without its overhead
+    def _true_distance(self, x: float, y: float) -> float:
+        """Metres from base_link's (x, y) to the goal (plain floats: this runs every step)."""
+        dx, dy = x - self._goal_xy[0], y - self._goal_xy[1]
+        return math.sqrt(dx * dx + dy * dy)
 
     def _estimate(self, T: np.ndarray) -> np.ndarray:
         """world<-base_link as the robot believes it: truth, or start pose @ front-end estimate."""
@@ -392,9 +429,11 @@ class NavigateEnv(gym.Env):
 
     def _observe(self, T: np.ndarray, vel: tuple[float, float]):
         est = self._estimate(T)
-        rel = est[:2, :2].T @ (self.goal - est[:2, 3])
-        dist = float(np.hypot(*rel))
-        bearing = math.atan2(rel[1], rel[0])
+        (r00, r01, _, x), (r10, r11, _, y) = est[:2].tolist()
+        gx, gy = self._goal_xy[0] - x, self._goal_xy[1] - y
+        rx, ry = r00 * gx + r10 * gy, r01 * gx + r11 * gy  # the goal in base_link (xy block's R^T)
+        dist = math.hypot(rx, ry)
+        bearing = math.atan2(ry, rx)
         obs = np.empty(365, dtype=np.float32)
         obs[:360] = self._scan(T)
         obs[360] = dist / self.scan_range
@@ -409,18 +448,17 @@ class NavigateEnv(gym.Env):
         sim = self.sim
         T_lidar = T @ sim.extrinsics["lidar"]
         origin = T_lidar[:3, 3]
-        dirs = self._dirs_lidar @ T_lidar[:3, :3].T
-        self._rays[:, :3] = origin
-        self._rays[:, 3:] = dirs
+        pose = self._ray_pose
+        pose[0, :3] = origin
+        pose[1:, 3:] = T_lidar[:3, :3].T
+        rays64 = np.matmul(self._ray_basis, pose, out=self._rays64)  # the same values as
+        self._rays[:] = rays64  # origin and dirs_lidar @ R^T written separately, in one pass
+        dirs = rays64[:, 3:]
         t = sim.lidar.static.cast_rays(self._rays)
         if self._peds:
-            caster = sim.lidar.dynamic
-            snap = caster.snapshot(sim.data)
-            rays = self._people_rays(snap, origin, T_lidar[:3, :3])
+            rays = self._people_rays(origin, T_lidar[:3, :3])
             if len(rays):
-                people = caster.cast_snapshot(
-                    snap, origin[None], dirs[rays][None], 2.0 * self.scan_range
-                )[0]
+                people = sim.lidar.dynamic.cast(sim.data, origin, dirs[rays], 2 * self.scan_range)
                 t[rays] = np.minimum(t[rays], people.astype(np.float32))
         r_min, r_max, noise = self._range_limits
         if noise > 0:  # normal(0, noise) is noise * standard_normal: the same draws and values
@@ -434,33 +472,44 @@ class NavigateEnv(gym.Env):
         nearest = horizontal.reshape(self._n_rings, 360).min(axis=0)
         return np.minimum(nearest, self.scan_range) / self.scan_range
 
-    def _people_rays(self, snap: np.ndarray, origin: np.ndarray, R: np.ndarray) -> np.ndarray:
+    def _people_rays(self, origin: np.ndarray, R: np.ndarray) -> np.ndarray:
         """Indices of the scan rays that can hit a pedestrian (conservative), sorted.
 
-        ``snap``: the people's :meth:`DynamicCaster.snapshot`; ``origin`` (3,) and ``R`` (3,3)
-        are the lidar's world pose. Each pedestrian geom is
-        bounded by a swept sphere (:meth:`DynamicCaster.segment_ends`: a capsule's axis and
-        radius r, else the bounding sphere). A ray that hits it passes, seen from above in the
-        lidar frame, within r of the axis' projection, so its azimuth lies within
-        asin(r / d) of the projection's azimuth span (d: the projection's distance to the
-        origin; every azimuth when d <= r). Only the 1° columns in those spans are cast: every
-        other ray misses every pedestrian, so the scan is the same as casting all rays.
+        ``origin`` (3,) and ``R`` (3,3) are the lidar's world pose; the people are read where
+        ``sim.data`` has them. Each moving body is bounded by a swept sphere along its z axis
+        (:meth:`_people_bounds`, radius r). A ray that hits it passes, seen from above in the
+        lidar frame, within r of the axis' projection, so its azimuth lies within asin(r / d)
+        of the projection's azimuth span (d: the projection's distance to the origin; every
+        azimuth when d <= r). Only the 1° columns in those spans are cast: every other ray
+        misses every pedestrian, so the scan is the same as casting all rays. Plain floats:
+        three people are too few for numpy.
         """
-        caster = self.sim.lidar.dynamic
-        ng = len(caster.geom_ids)
-        ends = (caster.segment_ends(snap) - origin) @ R  # (2G, 3) in the lidar frame
-        xy = np.concatenate([ends[:ng, :2], ends[ng:, :2]], axis=1).tolist()
+        d, rows = self.sim.data, self._ped_body_rows
+        xpos, xmat = d.xpos[rows].tolist(), d.xmat[rows].tolist()
+        (r00, r01, _), (r10, r11, _), (r20, r21, _) = R.tolist()
+        ox, oy, oz = origin.tolist()
         cols = self._cull_cols
         cols[:] = False
-        for (x1, y1, x2, y2), r in zip(xy, self._cull_radius):
-            dist = _origin_segment_distance(x1, y1, x2, y2)
+        for i, z_lo, z_hi, r in self._cull_bodies:
+            (px, py, pz), m = xpos[i], xmat[i]
+            px, py, pz = px - ox, py - oy, pz - oz
+            ax, ay, az = m[2], m[5], m[8]  # the body's z axis
+            # both ends of its segment, in the lidar frame's xy (R^T v)
+            ex, ey, ez = px + z_lo * ax, py + z_lo * ay, pz + z_lo * az
+            x1, y1 = r00 * ex + r10 * ey + r20 * ez, r01 * ex + r11 * ey + r21 * ez
+            ex, ey, ez = px + z_hi * ax, py + z_hi * ay, pz + z_hi * az
+            x2, y2 = r00 * ex + r10 * ey + r20 * ez, r01 * ex + r11 * ey + r21 * ez
+            dx, dy = x2 - x1, y2 - y1
+            length2 = dx * dx + dy * dy
+            u = 0.0 if length2 == 0.0 else min(max(-(x1 * dx + y1 * dy) / length2, 0.0), 1.0)
+            dist = math.hypot(x1 + u * dx, y1 + u * dy)  # origin to the axis' projection
             if dist <= r:
                 return np.arange(len(self._dirs_lidar))
             a1 = math.atan2(y1, x1)
             span = (math.atan2(y2, x2) - a1 + math.pi) % (2.0 * math.pi) - math.pi
-            half = math.asin(r / dist) + CULL_SLACK
-            lo = math.ceil(math.degrees(a1 + min(span, 0.0) - half))
-            hi = math.floor(math.degrees(a1 + max(span, 0.0) + half))
+            widen = math.asin(r / dist) + CULL_SLACK
+            lo = math.ceil(math.degrees(a1 + min(span, 0.0) - widen))
+            hi = math.floor(math.degrees(a1 + max(span, 0.0) + widen))
             if hi < lo:  # narrower than a degree, between two columns
                 continue
             if hi - lo >= 359:
@@ -468,36 +517,39 @@ class NavigateEnv(gym.Env):
             lo %= 360
             hi %= 360
             if lo <= hi:
-                cols[lo : hi + 1] = True
+                cols[:, lo : hi + 1] = True
             else:  # the span wraps through 0°
-                cols[lo:] = True
-                cols[: hi + 1] = True
-        return (self._ring_start + np.flatnonzero(cols)).ravel()
+                cols[:, lo:] = True
+                cols[:, : hi + 1] = True
+        return np.flatnonzero(cols)  # ray index = ring * 360 + column
 
     def _collision(self, T: np.ndarray) -> str | None:
         """Name of what the robot is pushing against (see Episode end), or None."""
         d, m = self.sim.data, self.sim.model
         n = d.ncon
-        if n:
-            geom = d.contact.geom[:n]
-            normal_z = d.contact.frame[:n, 2]
-            robot = self._is_robot[geom]
-            static = self._is_static[geom]
-            pushing = ((robot[:, 0] & static[:, 1]) | (robot[:, 1] & static[:, 0])) & (
-                np.abs(normal_z) < SUPPORT_NORMAL_Z
-            )
-            if pushing.any():
-                k = int(np.flatnonzero(pushing)[0])
-                other = geom[k, 1] if robot[k, 0] else geom[k, 0]
-                return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, int(other)) or f"geom{other}"
+        if n:  # a handful of contacts: a plain loop is cheaper than numpy here
+            robot, static = self._is_robot, self._is_static
+            contact = d.contact
+            for (g1, g2), normal_z in zip(contact.geom[:n].tolist(), contact.frame[:n, 2].tolist()):
+                if abs(normal_z) >= SUPPORT_NORMAL_Z:
+                    continue  # support, not a push
+                if robot[g1] and static[g2]:
+                    other = g2
+                elif robot[g2] and static[g1]:
+                    other = g1
+                else:
+                    continue
+                return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, other) or f"geom{other}"
         if self._peds:
             if self._full_sensing:  # SlamEnv placed them at its last substep's start
                 xy, _ = self.sim.pedestrians.poses(float(d.time))
-            else:  # placed at d.time by step()
-                xy = d.mocap_pos[self._ped_mocap, :2]
+            else:  # placed at the step's end time by step()
+                xy = d.mocap_pos[self.sim._ped_rows, :2]
             # nobody within the robot's bounding circle + a person's radius: nobody touches a box
-            cx, cy = T[:2, :2] @ self.robot_centre + T[:2, 3]
-            reach = (self.robot_radius + self._ped_radius + CULL_SLACK) ** 2
+            (r00, r01, _, x), (r10, r11, _, y) = T[:2].tolist()
+            bx, by = self._robot_centre
+            cx, cy = r00 * bx + r01 * by + x, r10 * bx + r11 * by + y
+            reach = self._ped_reach2
             if all((px - cx) ** 2 + (py - cy) ** 2 > reach for px, py in xy.tolist()):
                 return None
             local = (xy - T[:2, 3]) @ T[:2, :2]  # people in base_link
@@ -508,7 +560,7 @@ class NavigateEnv(gym.Env):
                 return f"{C.PEDESTRIAN_PREFIX}{int(np.flatnonzero(close[box])[0])}"
         return None
 
-    def _info(self, T, est, success, hit) -> dict:
+    def _info(self, T, est, dist, success, hit) -> dict:
         d = self.sim.data
         dq = self.sim._free_qvel
         return {
@@ -519,7 +571,7 @@ class NavigateEnv(gym.Env):
                 "angular_velocity": T[:3, :3] @ d.qvel[dq + 3 : dq + 6],
             },
             "goal": self.goal.copy(),
-            "goal_distance_m": self._true_distance(T),
+            "goal_distance_m": dist,
             "is_success": bool(success),
             "collision": hit is not None,
             "collision_with": hit,
@@ -542,14 +594,6 @@ def _pair(value, name: str) -> tuple[float, float]:
     if not (0 < lo <= hi and math.isfinite(hi)):
         raise ValueError(f"{name} = {value!r}; expected 0 < min <= max (m)")
     return lo, hi
-
-
-def _origin_segment_distance(x1: float, y1: float, x2: float, y2: float) -> float:
-    """Distance (m) from (0, 0) to the segment (x1, y1)-(x2, y2)."""
-    dx, dy = x2 - x1, y2 - y1
-    length2 = dx * dx + dy * dy
-    u = 0.0 if length2 == 0.0 else min(max(-(x1 * dx + y1 * dy) / length2, 0.0), 1.0)
-    return math.hypot(x1 + u * dx, y1 + u * dy)
 
 
 def _positive(value, name: str) -> None:

@@ -7,6 +7,7 @@ import bisect
 import numpy as np
 
 from slamgym.envs.scenarios.base import PedestrianLoop
+from slamgym.transforms import yaw_quat
 
 
 class Pedestrians:
@@ -23,19 +24,34 @@ class Pedestrians:
             length = np.linalg.norm(seg, axis=1)
             cum = np.concatenate(([0.0], np.cumsum(length)))
             yaw = [float(np.arctan2(dy, dx)) for dx, dy in seg]  # heading on each segment
-            # plain floats and lists: poses() runs every step, on a handful of walkers
-            self._paths.append((pts.tolist(), seg.tolist(), length.tolist(), cum.tolist(), yaw))
+            quat = [yaw_quat(a).tolist() for a in yaw]  # the body's orientation on each segment
+            # plain floats and lists: these run every step, on a handful of walkers
+            self._paths.append(
+                (pts.tolist(), seg.tolist(), length.tolist(), cum.tolist(), yaw, quat)
+            )
 
     def __len__(self) -> int:
         return len(self.loops)
 
     def poses(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(xy (N,2), yaw (N,)) of every pedestrian at time t."""
-        xy, yaw = [], []
-        for loop, (pts, seg, length, cum, heading) in zip(self.loops, self._paths):
+        xy, k = self._locate(t)
+        yaw = [path[4][i] for path, i in zip(self._paths, k)]
+        return np.array(xy).reshape(-1, 2), np.array(yaw)
+
+    def mocap(self, t: float) -> tuple[list, list]:
+        """(xy, quaternion) of every pedestrian at time t as lists: N (x, y) and N (w, x, y, z),
+        the quaternion being :func:`~slamgym.transforms.yaw_quat` of its heading."""
+        xy, k = self._locate(t)
+        return xy, [path[5][i] for path, i in zip(self._paths, k)]
+
+    def _locate(self, t: float) -> tuple[list, list]:
+        """Every walker's (x, y) at time t and the index of the loop segment it is on."""
+        xy, segment = [], []
+        for loop, (pts, seg, length, cum, _, _) in zip(self.loops, self._paths):
             s = (loop.phase_m + loop.speed * t) % cum[-1]
             k = bisect.bisect_right(cum, s) - 1  # the segment holding arc length s
             f = (s - cum[k]) / length[k]
             xy.append((pts[k][0] + seg[k][0] * f, pts[k][1] + seg[k][1] * f))
-            yaw.append(heading[k])
-        return np.array(xy).reshape(-1, 2), np.array(yaw)
+            segment.append(k)
+        return xy, segment

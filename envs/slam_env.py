@@ -191,6 +191,10 @@ class SlamEnv(gym.Env):
         while (bid := name(m, mujoco.mjtObj.mjOBJ_BODY, f"{C.PEDESTRIAN_PREFIX}{i}")) >= 0:
             self._ped_mocap.append(m.body_mocapid[bid])
             i += 1
+        # a slice when the mocap rows are consecutive (a cheaper write, every step), else the list
+        rows = self._ped_mocap
+        consecutive = rows == list(range(rows[0], rows[0] + len(rows))) if rows else False
+        self._ped_rows = slice(rows[0], rows[0] + len(rows)) if consecutive else rows
         # wheel centres in base_link, for the slip diagnostic
         self._wheel_offsets = np.array([m.body_pos[b] for b in self._wheel_bodies])
 
@@ -361,9 +365,9 @@ class SlamEnv(gym.Env):
     def _place_pedestrians(self, t: float) -> None:
         if not self._ped_mocap:
             return
-        xy, yaw = self.pedestrians.poses(t)
-        self.data.mocap_pos[self._ped_mocap, :2] = xy
-        self.data.mocap_quat[self._ped_mocap] = [yaw_quat(a) for a in yaw]
+        xy, quat = self.pedestrians.mocap(t)
+        self.data.mocap_pos[self._ped_rows, :2] = xy
+        self.data.mocap_quat[self._ped_rows] = quat
 
     # --- helpers for users --------------------------------------------------------------------
     def lidar_points(self, ranges: np.ndarray):

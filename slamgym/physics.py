@@ -7,6 +7,8 @@ it; :func:`check_physics` then turns MuJoCo's warning counters and non-finite st
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -38,13 +40,14 @@ def warning_counts(data: mujoco.MjData) -> np.ndarray:
 def check_physics(data: mujoco.MjData, baseline: np.ndarray) -> None:
     """Raise PhysicsError if a fatal warning fired since ``baseline`` or the state is not finite."""
     counts = warning_counts(data)
-    fired = np.flatnonzero(counts > baseline)
-    if fired.size:
+    if (counts > baseline).any():
+        fired = np.flatnonzero(counts > baseline)
         names = ", ".join(FATAL_WARNINGS[i].name for i in fired)
         raise PhysicsError(
             f"MuJoCo warning {names} at t={data.time:.3f} s "
             f"(info {[data.warning[int(FATAL_WARNINGS[i])].lastinfo for i in fired]}); "
             "the state diverged. Lower the timestep or check the commanded speeds."
         )
-    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
+    # a sum is finite only if every term is (or it overflows, past 1e308: diverged too)
+    if not math.isfinite(data.qpos.sum() + data.qvel.sum()):
         raise PhysicsError(f"non-finite state at t={data.time:.3f} s; the simulation diverged.")

@@ -25,5 +25,10 @@ class WheelEncoders:
 
     def read(self, angles: np.ndarray) -> np.ndarray:
         """Quantised cumulative angles (rad) since reset, float64 (2,)."""
-        ticks = np.floor((np.asarray(angles, dtype=float) - self._zero) / self.resolution)
-        return ticks * self.resolution
+        (a, b), (za, zb) = np.asarray(angles, dtype=float).tolist(), self._zero.tolist()
+        res = self.resolution
+        ta, tb = (a - za) / res, (b - zb) / res
+        if not (math.isfinite(ta) and math.isfinite(tb)):  # math.floor refuses nan and inf
+            return np.floor(np.array([ta, tb])) * res
+        # plain floats (this runs every step): numpy's floor(...) * res, value for value
+        return np.array([math.floor(ta) * res, math.floor(tb) * res])

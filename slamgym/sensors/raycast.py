@@ -222,23 +222,24 @@ class DynamicCaster:
                     f"to the world; static geometry belongs in group {GROUP_STATIC} (Embree)."
                 )
         self.body_ids = np.unique(model.geom_bodyid[self.geom_ids])
+        # slices when the ids are consecutive: a snapshot (taken every step) then copies views
+        self._geom_rows = _rows(self.geom_ids)
+        self._body_rows = _rows(self.body_ids)
         self.active = bool(len(self.geom_ids))
         ids = self.geom_ids
         rbound = model.geom_rbound[ids].astype(np.float64)
         # rbound 0 means unbounded (planes): never cull those
         self.rbound = np.where(rbound > 0, rbound, np.inf)
-        # swept-sphere bound of each geom for the fan test: a segment along the geom's z axis of
-        # half-length ``_half_len`` and radius ``_radius`` (capsules and cylinders exactly;
-        # anything else the bounding sphere)
+        # swept-sphere bound of each geom for the culls: a segment along the geom's z axis of
+        # half-length ``half_len`` and radius ``radius`` (m; capsules and cylinders exactly,
+        # anything else its bounding sphere)
         types = model.geom_type[ids]
         along_z = (types == mujoco.mjtGeom.mjGEOM_CAPSULE) | (
             types == mujoco.mjtGeom.mjGEOM_CYLINDER
         )
-        self._half_len = np.where(along_z, model.geom_size[ids, 1], 0.0)
-        self._radius = np.where(along_z, model.geom_size[ids, 0], self.rbound)
+        self.half_len = np.where(along_z, model.geom_size[ids, 1], 0.0)
+        self.radius = np.where(along_z, model.geom_size[ids, 0], self.rbound)
         self._geomgroup = geomgroup_mask([group])
-        self._geomid = np.empty(0, dtype=np.int32)
-        self._dist = np.empty(0, dtype=np.float64)
         self._ray_model, self._ray_data = self._compact_model(model, ids)
         self._full_data: mujoco.MjData | None = None
 
@@ -286,8 +287,8 @@ class DynamicCaster:
 
     def snapshot_into(self, data: mujoco.MjData, out: np.ndarray) -> None:
         """:meth:`snapshot` written into ``out`` (G + B, 12)."""
-        g, b = self.geom_ids, self.body_ids
-        n = len(g)
+        g, b = self._geom_rows, self._body_rows
+        n = len(self.geom_ids)
         out[:n, :3] = data.geom_xpos[g]
         out[:n, 3:] = data.geom_xmat[g]
         out[n:, :3] = data.xipos[b]
@@ -304,33 +305,27 @@ class DynamicCaster:
 
         One ``mj_multiRay`` call on the group's geoms only (``flg_static=0``) as they are in
         ``data``; inf on a miss or beyond ``cutoff``. With primitive geoms the call runs on the
-        compact model (:meth:`cast_snapshot`), which skips looping over the whole hall.
+        compact model (as :meth:`cast_snapshot` does), which skips looping over the whole hall.
         """
         directions = np.ascontiguousarray(directions, dtype=np.float64).reshape(-1, 3)
         n = len(directions)
         if not self.active:
             return np.full(n, np.inf)
-        if self._ray_model is not None:
-            origin = np.asarray(origin, dtype=np.float64).reshape(1, 3)
-            return self.cast_snapshot(self.snapshot(data), origin, directions[None], cutoff)[0]
-        if len(self._dist) != n:
-            self._geomid = np.empty(n, dtype=np.int32)
-            self._dist = np.empty(n, dtype=np.float64)
+        cutoff = float(min(cutoff, MJ_MAXVAL))
+        geomid = np.empty(n, dtype=np.int32)
+        dist = np.empty(n, dtype=np.float64)
+        origin = np.ascontiguousarray(origin, dtype=np.float64)
+        if self._ray_model is not None:  # what cast_snapshot(snapshot(data)) does, copy-free
+            model, rd, rows = self._ray_model, self._ray_data, self._geom_rows
+            rd.geom_xpos[:] = rd.xipos[1:] = data.geom_xpos[rows]
+            rd.geom_xmat[:] = rd.ximat[1:] = data.geom_xmat[rows]
+        else:
+            model, rd = self.model, data
         mujoco.mj_multiRay(
-            self.model,
-            data,
-            np.ascontiguousarray(origin, dtype=np.float64),
-            directions.reshape(-1),
-            self._geomgroup,
-            0,
-            -1,
-            self._geomid,
-            self._dist,
-            None,
-            n,
-            float(min(cutoff, MJ_MAXVAL)),
-        )
-        return np.where(self._geomid >= 0, self._dist, np.inf)
+            model, rd, origin, directions.reshape(-1), self._geomgroup, 0, -1, geomid, dist,
+            None, n, cutoff,
+        )  # fmt: skip
+        return np.where(geomid >= 0, dist, np.inf)
 
     def cast_snapshot(
         self,
@@ -384,7 +379,7 @@ class DynamicCaster:
         ng = len(self.geom_ids)
         centres = snapshot[..., :ng, :3]
         axis = snapshot[..., :ng, [5, 8, 11]]  # geom z axis: third column of geom_xmat
-        offset = self._half_len[:, None] * axis
+        offset = self.half_len[:, None] * axis
         return np.concatenate([centres + offset, centres - offset], axis=-2)
 
     def fan_mask(
@@ -414,7 +409,7 @@ class DynamicCaster:
         ahead = forward @ ends_t - np.sum(forward * origins, axis=-1, keepdims=True)
         s1, s2 = side[..., :ng], side[..., ng:]
         across = np.where(s1 * s2 <= 0.0, 0.0, np.minimum(np.abs(s1), np.abs(s2)))
-        r = self._radius + 1e-9
+        r = self.radius + 1e-9
         return (across <= r) & (np.maximum(ahead[..., :ng], ahead[..., ng:]) >= -r)
 
     def cull(
@@ -519,3 +514,10 @@ def mujoco_cast(
             geomid[idx] = gid
             dist[idx] = dst
     return np.where(geomid >= 0, dist, np.inf)
+
+
+def _rows(ids: np.ndarray) -> slice | np.ndarray:
+    """``ids`` as a slice when they are consecutive (indexing then gives a view), else as is."""
+    if len(ids) and np.array_equal(ids, np.arange(ids[0], ids[0] + len(ids))):
+        return slice(int(ids[0]), int(ids[0]) + len(ids))
+    return ids

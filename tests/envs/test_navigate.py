@@ -11,6 +11,7 @@ from slamgym.envs.navigate import SCAN_RINGS_DEG, SPAWN_MARGIN, NavigateEnv
 from slamgym.envs.registration import navigation_env_ids
 from slamgym.envs.route_geometry import point_polygon_distance, static_footprints
 from slamgym.sensors.raycast import mujoco_cast
+from slamgym.transforms import yaw_quat
 
 
 @pytest.mark.parametrize("env_id", navigation_env_ids())
@@ -186,7 +187,7 @@ def test_pedestrian_ray_culling_keeps_every_hit():
             origin, R = T[:3, 3], T[:3, :3]
             dirs = env._dirs_lidar @ R.T
             every = caster.cast(env.sim.data, origin, dirs, 2.0 * env.scan_range)
-            cast = env._people_rays(caster.snapshot(env.sim.data), origin, R)
+            cast = env._people_rays(origin, R)
             hit = np.flatnonzero(np.isfinite(every))
             assert np.isin(hit, cast).all(), (seed, np.setdiff1d(hit, cast))
             hits, kept, total = hits + len(hit), kept + len(cast), total + len(dirs)
@@ -196,8 +197,24 @@ def test_pedestrian_ray_culling_keeps_every_hit():
     assert kept < 0.1 * total  # and most rays were not cast at them
     # the sensor inside a person's bound: every ray is cast
     centre = env.sim.data.geom_xpos[caster.geom_ids[0]]
-    snap = caster.snapshot(env.sim.data)
-    assert len(env._people_rays(snap, centre, np.eye(3))) == len(env._dirs_lidar)
+    assert len(env._people_rays(centre, np.eye(3))) == len(env._dirs_lidar)
+
+
+def test_people_stand_where_their_loops_put_them_at_the_step_end():
+    """step() places the people before the physics at the step's end time: after it, their
+    bodies and geoms (what the scan casts and the collision test reads) are there."""
+    env = NavigateEnv("Dynamic")
+    env.reset(seed=2)
+    d, ped = env.sim.data, env.sim.pedestrians
+    for _ in range(3):
+        _, _, _, _, info = env.step(np.array([0.5, 0.2]))
+        xy, yaw = ped.poses(info["time"])
+        ids = env.sim._ped_mocap
+        np.testing.assert_array_equal(d.mocap_pos[ids, :2], xy)
+        body = [int(np.flatnonzero(env.sim.model.body_mocapid == i)[0]) for i in ids]
+        np.testing.assert_allclose(d.xpos[body, :2], xy, atol=1e-12)  # kinematics ran after
+        heading = np.arctan2(d.xmat[body, 3], d.xmat[body, 0])
+        np.testing.assert_allclose(heading, yaw, atol=1e-9)
 
 
 def test_pedestrian_poses_follow_the_loops():
@@ -214,3 +231,6 @@ def test_pedestrian_poses_follow_the_loops():
             expected = pts[k] + seg[k] * ((s - cum[k]) / (cum[k + 1] - cum[k]))
             np.testing.assert_allclose(xy[i], expected, atol=1e-12)
             assert yaw[i] == pytest.approx(math.atan2(seg[k, 1], seg[k, 0]), abs=1e-12)
+        mocap_xy, quat = ped.mocap(float(t))  # what SlamEnv writes into the mocap bodies
+        np.testing.assert_array_equal(np.asarray(mocap_xy), xy)
+        np.testing.assert_array_equal(np.asarray(quat), [yaw_quat(a) for a in yaw])

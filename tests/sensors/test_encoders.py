@@ -19,3 +19,15 @@ def test_quantised_to_whole_ticks_from_reset():
 def test_bad_tick_count_is_rejected(bad):
     with pytest.raises(ValueError, match="ticks_per_rev"):
         WheelEncoders(bad)
+
+
+def test_read_is_numpys_floor_value_for_value_and_keeps_nan():
+    enc = WheelEncoders(4096)
+    zero = np.array([0.37, -1.9])
+    enc.reset(zero)
+    rng = np.random.default_rng(0)
+    for angles in rng.uniform(-500.0, 500.0, (200, 2)):
+        expected = np.floor((angles - zero) / enc.resolution) * enc.resolution
+        np.testing.assert_array_equal(enc.read(angles), expected)
+    out = enc.read(np.array([np.nan, 1.0]))  # a diverged joint reads as nan, not an exception
+    assert math.isnan(out[0]) and out[1] == pytest.approx(1.0 - (-1.9), abs=enc.resolution)
