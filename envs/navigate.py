@@ -26,6 +26,10 @@ TIP_ANGLE = math.radians(60.0)
 #: metres added to the pedestrians' bounds when choosing the scan columns to cast at them (float
 #: slack: a wider bound only casts more rays, never changes a distance)
 CULL_SLACK = 1e-6
+#: metres beyond ``scan_range`` from which people are not cast at: anything they hide lies
+#: beyond the range too, and a return of theirs would need a noise draw of 1 m (50 σ) to come
+#: back within it
+FAR_MARGIN = 1.0
 
 
 class NavigateEnv(gym.Env):
@@ -481,8 +485,9 @@ class NavigateEnv(gym.Env):
         lidar frame, within r of the axis' projection, so its azimuth lies within asin(r / d)
         of the projection's azimuth span (d: the projection's distance to the origin; every
         azimuth when d <= r). Only the 1° columns in those spans are cast: every other ray
-        misses every pedestrian, so the scan is the same as casting all rays. Plain floats:
-        three people are too few for numpy.
+        misses every pedestrian. People farther than ``scan_range + FAR_MARGIN`` (horizontally,
+        where the scan measures) are not cast at: what they hide is out of range too. So the
+        scan is the same as casting all rays. Plain floats: three people are too few for numpy.
         """
         d, rows = self.sim.data, self._ped_body_rows
         xpos, xmat = d.xpos[rows].tolist(), d.xmat[rows].tolist()
@@ -490,19 +495,20 @@ class NavigateEnv(gym.Env):
         ox, oy, oz = origin.tolist()
         cols = self._cull_cols
         cols[:] = False
+        far = self.scan_range + FAR_MARGIN
         for i, z_lo, z_hi, r in self._cull_bodies:
             (px, py, pz), m = xpos[i], xmat[i]
             px, py, pz = px - ox, py - oy, pz - oz
             ax, ay, az = m[2], m[5], m[8]  # the body's z axis
-            # both ends of its segment, in the lidar frame's xy (R^T v)
-            ex, ey, ez = px + z_lo * ax, py + z_lo * ay, pz + z_lo * az
-            x1, y1 = r00 * ex + r10 * ey + r20 * ez, r01 * ex + r11 * ey + r21 * ez
-            ex, ey, ez = px + z_hi * ax, py + z_hi * ay, pz + z_hi * az
-            x2, y2 = r00 * ex + r10 * ey + r20 * ez, r01 * ex + r11 * ey + r21 * ez
-            dx, dy = x2 - x1, y2 - y1
-            length2 = dx * dx + dy * dy
-            u = 0.0 if length2 == 0.0 else min(max(-(x1 * dx + y1 * dy) / length2, 0.0), 1.0)
-            dist = math.hypot(x1 + u * dx, y1 + u * dy)  # origin to the axis' projection
+            # both ends of its segment, relative to the lidar (world axes)
+            ux, uy, uz = px + z_lo * ax, py + z_lo * ay, pz + z_lo * az
+            vx, vy, vz = px + z_hi * ax, py + z_hi * ay, pz + z_hi * az
+            if _origin_segment_distance(ux, uy, vx, vy) - r > far:
+                continue  # every point of it is farther than the scan's range, horizontally
+            # the ends in the lidar frame's xy (R^T v)
+            x1, y1 = r00 * ux + r10 * uy + r20 * uz, r01 * ux + r11 * uy + r21 * uz
+            x2, y2 = r00 * vx + r10 * vy + r20 * vz, r01 * vx + r11 * vy + r21 * vz
+            dist = _origin_segment_distance(x1, y1, x2, y2)  # to the axis' projection
             if dist <= r:
                 return np.arange(len(self._dirs_lidar))
             a1 = math.atan2(y1, x1)
@@ -594,6 +600,14 @@ def _pair(value, name: str) -> tuple[float, float]:
     if not (0 < lo <= hi and math.isfinite(hi)):
         raise ValueError(f"{name} = {value!r}; expected 0 < min <= max (m)")
     return lo, hi
+
+
+def _origin_segment_distance(x1: float, y1: float, x2: float, y2: float) -> float:
+    """Distance (m) from (0, 0) to the segment (x1, y1)-(x2, y2)."""
+    dx, dy = x2 - x1, y2 - y1
+    length2 = dx * dx + dy * dy
+    u = 0.0 if length2 == 0.0 else min(max(-(x1 * dx + y1 * dy) / length2, 0.0), 1.0)
+    return math.hypot(x1 + u * dx, y1 + u * dy)
 
 
 def _positive(value, name: str) -> None:

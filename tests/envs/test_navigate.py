@@ -1,13 +1,14 @@
 """NavigateEnv: API checks on every navigation id, free-space tasks, scan, collisions, goals."""
 
 import math
+from unittest.mock import patch
 
 import gymnasium as gym
 import numpy as np
 import pytest
 from stable_baselines3.common.env_checker import check_env
 
-from slamgym.envs.navigate import SCAN_RINGS_DEG, SPAWN_MARGIN, NavigateEnv
+from slamgym.envs.navigate import FAR_MARGIN, SCAN_RINGS_DEG, SPAWN_MARGIN, NavigateEnv
 from slamgym.envs.registration import navigation_env_ids
 from slamgym.envs.route_geometry import point_polygon_distance, static_footprints
 from slamgym.sensors.raycast import mujoco_cast
@@ -172,9 +173,12 @@ def test_bad_action_is_refused():
 
 
 def test_pedestrian_ray_culling_keeps_every_hit():
-    """The scan casts only the columns near people: every ray that hits one must be among them."""
-    env = NavigateEnv("Dynamic", scan_noise_std=0.0)
+    """The scan casts at people only the rays that can see them: every ray that hits a person
+    within range is among them, and the scan equals the one with every ray cast at the people
+    (noise on, the same draws)."""
+    env = NavigateEnv("Dynamic")
     caster = env.sim.lidar.dynamic
+    every_ray = np.arange(len(env._dirs_lidar))
     rng = np.random.default_rng(4)
     hits = kept = total = 0
     for seed in range(3):
@@ -183,13 +187,20 @@ def test_pedestrian_ray_culling_keeps_every_hit():
         env.reset(seed=seed, options={"start_pose": (x, y, float(seed))})
         for _ in range(40):
             _, _, term, trunc, info = env.step(rng.uniform(-1, 1, 2))
-            T = info["ground_truth"]["pose"] @ env.sim.extrinsics["lidar"]
+            pose = info["ground_truth"]["pose"]
+            T = pose @ env.sim.extrinsics["lidar"]
             origin, R = T[:3, 3], T[:3, :3]
             dirs = env._dirs_lidar @ R.T
-            every = caster.cast(env.sim.data, origin, dirs, 2.0 * env.scan_range)
+            every = caster.cast(env.sim.data, origin, dirs, 3.0 * env.scan_range)
             cast = env._people_rays(origin, R)
-            hit = np.flatnonzero(np.isfinite(every))
+            horizontal = every * np.hypot(dirs[:, 0], dirs[:, 1])
+            hit = np.flatnonzero(horizontal <= env.scan_range + FAR_MARGIN)
             assert np.isin(hit, cast).all(), (seed, np.setdiff1d(hit, cast))
+            state = env.np_random.bit_generator.state
+            culled = env._scan(pose)
+            env.np_random.bit_generator.state = state
+            with patch.object(env, "_people_rays", lambda origin, R: every_ray):
+                np.testing.assert_array_equal(culled, env._scan(pose))
             hits, kept, total = hits + len(hit), kept + len(cast), total + len(dirs)
             if term or trunc:
                 break
@@ -198,6 +209,13 @@ def test_pedestrian_ray_culling_keeps_every_hit():
     # the sensor inside a person's bound: every ray is cast
     centre = env.sim.data.geom_xpos[caster.geom_ids[0]]
     assert len(env._people_rays(centre, np.eye(3))) == len(env._dirs_lidar)
+    # from where everybody is out of range, no ray is cast at the people
+    people = env.sim.data.mocap_pos[:, :2]
+    cells = env._free_cells
+    gap = np.min(np.linalg.norm(cells[:, None] - people[None], axis=2), axis=1)
+    assert gap.max() > env.scan_range + FAR_MARGIN + 0.5  # the hall has such a place
+    away = np.array([*cells[np.argmax(gap)], centre[2]])
+    assert len(env._people_rays(away, np.eye(3))) == 0
 
 
 def test_people_stand_where_their_loops_put_them_at_the_step_end():
