@@ -14,7 +14,8 @@ cost of the two big parts of a navigation step: ``physics`` (the 20 ``mj_step`` 
 5 ms, robot at rest) and ``scan`` (the 1,440-ray cast and its reduction); ``driving`` is the
 physics again while the robot follows random commands (the solver needs more iterations while
 it accelerates, so this is what a random-action step pays). Figures are medians over the
-repeats. Pin to one core for a one-core figure::
+repeats; the repeats go round-robin over the scenarios, so that a change in the machine's
+load hits every scenario alike. Pin to one core for a one-core figure::
 
     taskset -c 1 .venv/bin/python benchmarks/bench_navigate.py --scenarios Static,Dynamic
 
@@ -89,18 +90,25 @@ def _driving_physics_ms(env, n: int) -> float:
 
 
 def bench(scenarios: list[str], steps: int, slam_steps: int, repeats: int) -> dict:
-    results = {}
-    for scenario in scenarios:
-        nav = gym.make("slamgym/Navigate-v0", scenario=scenario)
-        slam = gym.make(f"slamgym/{scenario}-v0")
-        nav_runs, slam_runs, parts = [], [], []
-        for r in range(repeats):  # interleaved, so both see the same machine load
+    envs = {
+        name: (
+            gym.make("slamgym/Navigate-v0", scenario=name),
+            gym.make(f"slamgym/{name}-v0"),
+        )
+        for name in scenarios
+    }
+    runs = {name: ([], [], []) for name in scenarios}
+    for r in range(repeats):  # round-robin over scenarios: all of them see the same machine load
+        for name, (nav, slam) in envs.items():
+            nav_runs, slam_runs, parts = runs[name]
             nav_runs.append(_steps_per_second(nav, steps, r))
             slam_runs.append(_steps_per_second(slam, slam_steps, r))
-            parts.append(_parts(scenario))
+            parts.append(_parts(name))
+    results = {}
+    for name, (nav_runs, slam_runs, parts) in runs.items():
         nav_wall, nav_cpu = np.median(nav_runs, axis=0)
         slam_wall, slam_cpu = np.median(slam_runs, axis=0)
-        results[scenario] = {
+        results[name] = {
             "navigate_steps_per_s": float(nav_wall),
             "navigate_steps_per_cpu_s": float(nav_cpu),
             "navigate_runs": nav_runs,
@@ -111,6 +119,7 @@ def bench(scenarios: list[str], steps: int, slam_steps: int, repeats: int) -> di
             "scan_ms_per_step": float(np.median([p["scan_ms"] for p in parts])),
             "driving_physics_ms_per_step": float(np.median([p["driving_ms"] for p in parts])),
         }
+    for nav, slam in envs.values():
         nav.close()
         slam.close()
     return results

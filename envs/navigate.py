@@ -30,6 +30,8 @@ CULL_SLACK = 1e-6
 #: beyond the range too, and a return of theirs would need a noise draw of 1 m (50 σ) to come
 #: back within it
 FAR_MARGIN = 1.0
+NO_RAYS = np.zeros(0, dtype=np.intp)
+NO_RAYS.flags.writeable = False
 
 
 class NavigateEnv(gym.Env):
@@ -99,18 +101,20 @@ class NavigateEnv(gym.Env):
     ``collision``, ``collision_with`` (geom name or None), ``path_length_m`` (ground-truth
     metres driven this episode), ``pose_estimate`` (4×4 world<-base_link the observation used).
 
-    **Speed** (``benchmarks/bench_navigate.py``, one core): the 20 physics substeps cost
-    ~0.3 ms per step at rest and ~0.55-0.65 ms while the robot follows random commands (the
-    solver iterates more while it accelerates); the 4 × 360 = 1,440-ray Embree cast ~0.2 ms;
-    the rest of a step (scan reduction and noise, contacts, transforms, observation, info)
-    ~0.15-0.2 ms, and in Dynamic ~0.1 ms more for the people; 6-7x cheaper than a SlamEnv step in
-    the same run. 1,440 rays are 1/20 of the full scan; the physics is not reduced (fewer
-    substeps or a longer timestep would change the robot's dynamics, which SlamEnv's 5 ms step
-    was validated with). The scan is cast at the step's end pose (no motion distortion, unlike
-    SlamEnv's spinning scan). In Dynamic the pedestrians, which are kinematic and collide with
-    nothing, are placed once per step at its end time (where the scan and the collision test
-    see them) and cast with MuJoCo's ray functions, only on the 1° columns whose half-plane
-    their bounds reach (a conservative cull: the scan is the same as casting every ray).
+    **Speed** (``benchmarks/bench_navigate.py``, one core, random actions): ~1,000-1,150
+    steps/s, 7x a SlamEnv step in the same run. The 20 physics substeps cost ~0.3 ms per step
+    at rest and ~0.55 ms while the robot follows random commands (the solver iterates more
+    while it accelerates); the 4 × 360 = 1,440-ray Embree cast ~0.15-0.2 ms; the rest of a step
+    (scan reduction and noise, contacts, transforms, observation, info) ~0.15 ms, and in
+    Dynamic ~0.06 ms more for the people. 1,440 rays are 1/20 of the full scan; the physics is
+    not reduced (fewer substeps or a longer timestep would change the robot's dynamics, which
+    SlamEnv's 5 ms step was validated with). The scan is cast at the step's end pose (no motion
+    distortion, unlike SlamEnv's spinning scan). In Dynamic the pedestrians, which are
+    kinematic and collide with nothing, are placed once per step at its end time, before the
+    physics (so its kinematics puts them where the scan and the collision test see them), and
+    cast with MuJoCo's ray functions only on the 1° columns their bounds reach and only when
+    within ``scan_range`` + 1 m (a conservative cull: the scan is the same as casting every
+    ray at them).
 
     **Reset options**: ``start_pose`` (x m, y m, yaw rad) and ``goal`` (x m, y m) replace the
     drawn ones (world frame; not checked against free space).
@@ -218,6 +222,7 @@ class NavigateEnv(gym.Env):
         self.goal = np.zeros(2)
         self._steps = 0
         self._mat = np.zeros(9)
+        self._identity = np.eye(4)
 
     # --- set-up ---------------------------------------------------------------------------------
     def _robot_footprint(self) -> None:
@@ -367,9 +372,9 @@ class NavigateEnv(gym.Env):
                 # People are kinematic and touch nothing (contype 0), so only where they are
                 # when the scan is cast and the collision test runs, the step's end, matters:
                 # placed there now, the substeps' kinematics put their geoms there too.
-                end = d.time
+                end, dt = d.time, m.opt.timestep
                 for _ in range(C.SUBSTEPS):
-                    end += m.opt.timestep  # the float mj_step's clock will reach
+                    end += dt  # the float mj_step's clock will reach
                 sim._place_pedestrians(end)
             mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
             check_physics(d, sim._warn0)
@@ -415,7 +420,7 @@ class NavigateEnv(gym.Env):
         """world<-base_link now (4x4), from the free joint (MuJoCo's quaternion to matrix)."""
         qpos = self.sim.data.qpos[self.sim._free_qpos : self.sim._free_qpos + 7]
         mujoco.mju_quat2Mat(self._mat, qpos[3:7])
-        T = np.eye(4)
+        T = self._identity.copy()  # np.eye's Python overhead, every step, avoided
         T[:3, :3] = self._mat.reshape(3, 3)
         T[:3, 3] = qpos[:3]
         return T
@@ -494,7 +499,7 @@ class NavigateEnv(gym.Env):
         (r00, r01, _), (r10, r11, _), (r20, r21, _) = R.tolist()
         ox, oy, oz = origin.tolist()
         cols = self._cull_cols
-        cols[:] = False
+        marked = False
         far = self.scan_range + FAR_MARGIN
         for i, z_lo, z_hi, r in self._cull_bodies:
             (px, py, pz), m = xpos[i], xmat[i]
@@ -522,11 +527,16 @@ class NavigateEnv(gym.Env):
                 return np.arange(len(self._dirs_lidar))
             lo %= 360
             hi %= 360
+            if not marked:
+                cols[:] = False
+                marked = True
             if lo <= hi:
                 cols[:, lo : hi + 1] = True
             else:  # the span wraps through 0°
                 cols[:, lo:] = True
                 cols[:, : hi + 1] = True
+        if not marked:  # nobody in range: the common case
+            return NO_RAYS
         return np.flatnonzero(cols)  # ray index = ring * 360 + column
 
     def _collision(self, T: np.ndarray) -> str | None:
