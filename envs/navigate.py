@@ -187,6 +187,14 @@ class NavigateEnv(gym.Env):
             self._frontend_spec = FrontendSpec.from_env(self.sim)
             self._full_sensing = frontend != "wheel"
 
+        # The light step reads no MuJoCo sensor (the IMU is SlamEnv's), so it skips their
+        # computation (the accelerometer's extra dynamics pass); the physics is the same bit for
+        # bit. SlamEnv's own reset and step keep them.
+        m = self.sim.model
+        self._flags_sensing = int(m.opt.disableflags)
+        self._flags_light = self._flags_sensing | (
+            0 if self._full_sensing else int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+        )
         if scan_noise_std is not None and not (
             isinstance(scan_noise_std, int | float) and scan_noise_std >= 0
         ):
@@ -309,7 +317,9 @@ class NavigateEnv(gym.Env):
         if options and options.get("goal") is not None:
             goal = np.asarray(options["goal"], dtype=float).reshape(2)
         sim_seed = int(rng.integers(2**31))
+        self.sim.model.opt.disableflags = self._flags_sensing
         sim_obs, info = self.sim.reset(seed=sim_seed, options={"start_pose": (*start, yaw)})
+        self.sim.model.opt.disableflags = self._flags_light
         self.goal = goal
         self._goal_xy = goal.tolist()
         self._steps = 0

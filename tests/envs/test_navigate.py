@@ -4,6 +4,7 @@ import math
 from unittest.mock import patch
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 from stable_baselines3.common.env_checker import check_env
@@ -252,3 +253,21 @@ def test_pedestrian_poses_follow_the_loops():
         mocap_xy, quat = ped.mocap(float(t))  # what SlamEnv writes into the mocap bodies
         np.testing.assert_array_equal(np.asarray(mocap_xy), xy)
         np.testing.assert_array_equal(np.asarray(quat), [yaw_quat(a) for a in yaw])
+
+
+def test_light_step_skips_the_sensors_and_not_the_physics():
+    """The light step turns MuJoCo's sensors off (nothing reads them) and back on for SlamEnv's
+    reset; the trajectory is the same bit for bit as with them on."""
+    light, sensing = NavigateEnv("Static"), NavigateEnv("Static")
+    sensing._flags_light = sensing._flags_sensing  # as if the step read the sensors
+    for env in (light, sensing):
+        env.reset(seed=3)
+    assert light.sim.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR
+    assert np.linalg.norm(light.sim.data.sensordata[light.sim._quat]) == pytest.approx(1.0)
+    rng = np.random.default_rng(0)
+    for a in rng.uniform(-1, 1, (30, 2)):
+        obs_l, *_ = light.step(a)
+        obs_s, *_ = sensing.step(a)
+        np.testing.assert_array_equal(obs_l, obs_s)
+    np.testing.assert_array_equal(light.sim.data.qpos, sensing.sim.data.qpos)
+    np.testing.assert_array_equal(light.sim.data.qvel, sensing.sim.data.qvel)
