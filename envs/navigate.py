@@ -13,7 +13,6 @@ from slamgym import constants as C
 from slamgym.envs.free_space import FreeSpace, scenario_free_space
 from slamgym.envs.slam_env import SlamEnv, parse_start_pose, wheel_commands
 from slamgym.physics import check_physics
-from slamgym.sensors.raycast import PLANE_INFINITE_HALF_SIZE, StaticScene, ray_visible
 
 #: the VLP-16 rings cast for the scan (deg): the four lowest-looking of the sensor's 16; the
 #: upper rings only see what is taller than the sensor (0.96 m), which the lower ones see too
@@ -275,62 +274,9 @@ class NavigateEnv(gym.Env):
         self._noise_draw = np.empty(len(self._dirs_lidar))
         self._cull_cols = np.zeros((len(rings), 360), dtype=bool)  # rays to cast at people
         self._people_bounds()
-        self._floor_setup()
         cfg = self.sim.lidar.config
         noise = cfg.range_noise_std if self._scan_noise is None else self._scan_noise
         self._range_limits = (cfg.min_range, cfg.max_range, noise)
-
-    def _floor_setup(self) -> None:
-        """The static scene for the scan, with horizontal planes (the hall floor) left out of
-        Embree and intersected here: a ray that ends on the floor otherwise costs Embree a
-        third more, and on the floor the scan keeps nothing (returns under 5 cm are dropped).
-
-        ``self._floors``: per horizontal plane (centre x, y, z; its x and y axes' world xy;
-        half sizes) in world coordinates. Without any, the scan uses SlamEnv's scene.
-        """
-        m, d = self.sim.model, self.sim.data
-        planes = [
-            g
-            for g in np.flatnonzero((m.geom_group == C.GROUP_STATIC) & ray_visible(m))
-            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE
-            and abs(d.geom_xmat[g, 8]) == 1.0  # normal along world z
-        ]
-        self._floors = []
-        self._static = self.sim.lidar.static
-        if not planes:
-            return
-        for g in planes:
-            half = np.where(m.geom_size[g, :2] > 0, m.geom_size[g, :2], PLANE_INFINITE_HALF_SIZE)
-            mat = d.geom_xmat[g].reshape(3, 3)
-            self._floors.append(
-                (*d.geom_xpos[g].tolist(), *mat[:2, 0].tolist(), *mat[:2, 1].tolist(), *half)
-            )
-        self._static = StaticScene(m, d, exclude=tuple(int(g) for g in planes))
-        self._floor_t = np.empty(len(self._dirs_lidar), dtype=np.float32)
-
-    def _floor_hits(self, t: np.ndarray) -> None:
-        """Lower ``t`` (float32, the scan's rays) to where a ray meets a horizontal plane first.
-
-        The same hit Embree finds on the plane's quad, to float32 rounding. When the disc of
-        radius ``scan_range + FAR_MARGIN`` about the sensor lies on the plane, the rectangle
-        test is skipped: a hit beyond that disc is out of the scan's range whatever it is.
-        """
-        ray, tf = self._rays, self._floor_t
-        dz = ray[:, 5]
-        ox, oy, oz = ray[0, :3].tolist()
-        reach = self.scan_range + FAR_MARGIN
-        for cx, cy, cz, ux, uy, vx, vy, hx, hy in self._floors:
-            tf.fill(np.inf)
-            down = dz < 0.0 if oz > cz else dz > 0.0  # the rays heading to the plane
-            np.divide(np.float32(cz) - np.float32(oz), dz, out=tf, where=down)
-            u0 = (ox - cx) * ux + (oy - cy) * uy  # the sensor in the plane's axes
-            v0 = (ox - cx) * vx + (oy - cy) * vy
-            if abs(u0) + reach > hx or abs(v0) + reach > hy:  # the scan may reach its edge
-                with np.errstate(invalid="ignore"):  # inf * 0 on the rays that miss: nan, off
-                    x, y = tf * ray[:, 3], tf * ray[:, 4]  # the hit relative to the sensor
-                    u, v = u0 + x * ux + y * uy, v0 + x * vx + y * vy
-                    tf[~((np.abs(u) <= hx) & (np.abs(v) <= hy))] = np.inf
-            np.minimum(t, tf, out=t)
 
     def _people_bounds(self) -> None:
         """One swept sphere per moving body, along its z axis, holding all its visible geoms.
@@ -527,9 +473,7 @@ class NavigateEnv(gym.Env):
         rays64 = np.matmul(self._ray_basis, pose, out=self._rays64)  # the same values as
         self._rays[:] = rays64  # origin and dirs_lidar @ R^T written separately, in one pass
         dirs = rays64[:, 3:]
-        t = self._static.cast_rays(self._rays)
-        if self._floors:
-            self._floor_hits(t)
+        t = sim.lidar.static.cast_rays(self._rays)
         if self._peds:
             rays = self._people_rays(origin, T_lidar[:3, :3])
             if len(rays):

@@ -7,7 +7,6 @@ import gymnasium as gym
 import mujoco
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 from stable_baselines3.common.env_checker import check_env
 
 from slamgym.envs.navigate import FAR_MARGIN, SCAN_RINGS_DEG, SPAWN_MARGIN, NavigateEnv
@@ -272,54 +271,3 @@ def test_light_step_skips_the_sensors_and_not_the_physics():
         np.testing.assert_array_equal(obs_l, obs_s)
     np.testing.assert_array_equal(light.sim.data.qpos, sensing.sim.data.qpos)
     np.testing.assert_array_equal(light.sim.data.qvel, sensing.sim.data.qvel)
-
-
-def test_floor_intersected_here_gives_the_scan_embree_gives():
-    """The scan's Embree scene leaves the hall floor out and meets it analytically. From poses
-    all over the hall (near its edges, where hits are tested against the floor's extent, and in
-    the middle, where they need not be), tilted up to 25° (rays that reach the floor far off),
-    the scan equals the one cast against the floor's triangles, noise draws and all."""
-    env = NavigateEnv("Static")
-    env.reset(seed=0)
-    assert env._floors and env._static is not env.sim.lidar.static
-    ((cx, cy, _, _, _, _, _, hx, hy),) = env._floors
-    rng = np.random.default_rng(1)
-    reach = env.scan_range + FAR_MARGIN
-    near_edge = 0
-    for _ in range(80):
-        x, y = cx + rng.uniform(-hx + 0.5, hx - 0.5), cy + rng.uniform(-hy + 0.5, hy - 0.5)
-        roll, pitch = np.radians(rng.uniform(-25, 25, 2))
-        pose = np.eye(4)
-        pose[:3, :3] = Rotation.from_euler(
-            "ZYX", [rng.uniform(-np.pi, np.pi), pitch, roll]
-        ).as_matrix()
-        pose[:3, 3] = [x, y, rng.uniform(0.0, 0.3)]
-        near_edge += abs(x - cx) + reach > hx or abs(y - cy) + reach > hy
-        state = env.np_random.bit_generator.state
-        analytic = env._scan(pose)
-        floors, static = env._floors, env._static
-        env._floors, env._static = [], env.sim.lidar.static  # the floor as triangles
-        env.np_random.bit_generator.state = state
-        meshed = env._scan(pose)
-        env._floors, env._static = floors, static
-        np.testing.assert_array_equal(analytic, meshed)
-        # the distances themselves, within the scan's reach: the same hits, the floor's to
-        # float32 rounding (beyond it the floor may run on past its edge: out of range anyway)
-        t = env._static.cast_rays(env._rays)
-        env._floor_hits(t)
-        ref = env.sim.lidar.static.cast_rays(env._rays)
-        flat = np.hypot(env._rays[:, 3], env._rays[:, 4])
-        near = (ref * flat <= reach) | (t * flat <= reach)
-        np.testing.assert_allclose(t[near], ref[near], rtol=1e-6, atol=1e-5)
-    assert 10 < near_edge < 70  # both the tested and the untested path ran
-    # past the floor's edge there is no floor: 1 m inside it, a ray falling 1:20 outwards meets
-    # the floor's plane 9 m beyond the edge (a miss), the same ray inwards 10 m from the sensor
-    rays = env._rays
-    rays[:] = 0.0
-    rays[:, :3] = [cx + hx - 1.0, cy, 0.5]
-    rays[:, 3:] = np.array([-1.0, 0.0, -0.05]) / np.hypot(1.0, 0.05)
-    rays[0, 3:] = np.array([1.0, 0.0, -0.05]) / np.hypot(1.0, 0.05)
-    t = np.full(len(rays), np.inf, dtype=np.float32)
-    env._floor_hits(t)
-    assert t[0] == np.inf
-    assert t[1] == pytest.approx(0.5 / 0.05 * np.hypot(1.0, 0.05), rel=1e-6)
