@@ -101,8 +101,9 @@ class NavigateEnv(gym.Env):
     ``collision``, ``collision_with`` (geom name or None), ``path_length_m`` (ground-truth
     metres driven this episode), ``pose_estimate`` (4×4 world<-base_link the observation used).
 
-    **Speed** (``benchmarks/bench_navigate.py``, one core, random actions): ~1,000-1,150
-    steps/s, 7x a SlamEnv step in the same run. The 20 physics substeps cost ~0.3 ms per step
+    **Speed** (``benchmarks/bench_navigate.py``, one core, random actions): ~950-1,100
+    steps/s on the project's machine, 7-8x a SlamEnv step in the same run (Dynamic's people
+    cost ~5 % of it). The 20 physics substeps cost ~0.3 ms per step
     at rest and ~0.55 ms while the robot follows random commands (the solver iterates more
     while it accelerates); the 4 × 360 = 1,440-ray Embree cast ~0.15-0.2 ms; the rest of a step
     (scan reduction and noise, contacts, transforms, observation, info) ~0.15 ms, and in
