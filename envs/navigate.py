@@ -189,12 +189,15 @@ class NavigateEnv(gym.Env):
             self._full_sensing = frontend != "wheel"
 
         # The light step reads no MuJoCo sensor (the IMU is SlamEnv's), so it skips their
-        # computation (the accelerometer's extra dynamics pass); the physics is the same bit for
-        # bit. SlamEnv's own reset and step keep them.
+        # computation (the accelerometer's extra dynamics pass), and it skips the constraint
+        # islands' bookkeeping (one robot: one island); the physics is the same bit for bit
+        # (tested). SlamEnv's own reset and step keep both.
         m = self.sim.model
         self._flags_sensing = int(m.opt.disableflags)
         self._flags_light = self._flags_sensing | (
-            0 if self._full_sensing else int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+            0
+            if self._full_sensing
+            else int(mujoco.mjtDisableBit.mjDSBL_SENSOR | mujoco.mjtDisableBit.mjDSBL_ISLAND)
         )
         if scan_noise_std is not None and not (
             isinstance(scan_noise_std, int | float) and scan_noise_std >= 0

@@ -256,13 +256,15 @@ def test_pedestrian_poses_follow_the_loops():
 
 
 def test_light_step_skips_the_sensors_and_not_the_physics():
-    """The light step turns MuJoCo's sensors off (nothing reads them) and back on for SlamEnv's
-    reset; the trajectory is the same bit for bit as with them on."""
+    """The light step turns MuJoCo's sensors and constraint islands off (nothing reads the
+    sensors; one robot is one island) and back on for SlamEnv's reset; the trajectory is the
+    same bit for bit as with them on."""
     light, sensing = NavigateEnv("Static"), NavigateEnv("Static")
     sensing._flags_light = sensing._flags_sensing  # as if the step read the sensors
     for env in (light, sensing):
         env.reset(seed=3)
     assert light.sim.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR
+    assert light.sim.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_ISLAND
     assert np.linalg.norm(light.sim.data.sensordata[light.sim._quat]) == pytest.approx(1.0)
     rng = np.random.default_rng(0)
     for a in rng.uniform(-1, 1, (30, 2)):
