@@ -33,6 +33,7 @@ __all__ = [
     "RaycastError",
     "StaticScene",
     "geomgroup_mask",
+    "index_rows",
     "mujoco_cast",
     "static_triangles",
 ]
@@ -223,8 +224,8 @@ class DynamicCaster:
                 )
         self.body_ids = np.unique(model.geom_bodyid[self.geom_ids])
         # slices when the ids are consecutive: a snapshot (taken every step) then copies views
-        self._geom_rows = _rows(self.geom_ids)
-        self._body_rows = _rows(self.body_ids)
+        self._geom_rows = index_rows(self.geom_ids)
+        self._body_rows = index_rows(self.body_ids)
         self.active = bool(len(self.geom_ids))
         ids = self.geom_ids
         rbound = model.geom_rbound[ids].astype(np.float64)
@@ -316,9 +317,8 @@ class DynamicCaster:
         dist = np.empty(n, dtype=np.float64)
         origin = np.ascontiguousarray(origin, dtype=np.float64)
         if self._ray_model is not None:  # what cast_snapshot(snapshot(data)) does, copy-free
-            model, rd, rows = self._ray_model, self._ray_data, self._geom_rows
-            rd.geom_xpos[:] = rd.xipos[1:] = data.geom_xpos[rows]
-            rd.geom_xmat[:] = rd.ximat[1:] = data.geom_xmat[rows]
+            model, rd = self._ray_model, self._ray_data
+            self._load_compact(data.geom_xpos[self._geom_rows], data.geom_xmat[self._geom_rows])
         else:
             model, rd = self.model, data
         mujoco.mj_multiRay(
@@ -346,12 +346,9 @@ class DynamicCaster:
         if not self.active or not n_fans:
             return np.full((n_fans, n), np.inf)
         ng = len(self.geom_ids)
-        if self._ray_model is not None:  # compact model: geom g = body g + 1, frames shared
+        if self._ray_model is not None:
             model, rd = self._ray_model, self._ray_data
-            rd.geom_xpos[:] = snapshot[:ng, :3]
-            rd.geom_xmat[:] = snapshot[:ng, 3:]
-            rd.xipos[1:] = snapshot[:ng, :3]
-            rd.ximat[1:] = snapshot[:ng, 3:]
+            self._load_compact(snapshot[:ng, :3], snapshot[:ng, 3:])
         else:  # full model in a private MjData
             if self._full_data is None:
                 self._full_data = mujoco.MjData(self.model)
@@ -369,6 +366,13 @@ class DynamicCaster:
         for f in range(n_fans):
             ray(model, rd, origins[f], flat[f], group, 0, -1, geomid[f], dist[f], None, n, cutoff)
         return np.where(geomid >= 0, dist, np.inf)
+
+    def _load_compact(self, xpos: np.ndarray, xmat: np.ndarray) -> None:
+        """Put the geoms (world ``xpos`` (G,3), ``xmat`` (G,9)) into the compact model's data:
+        geom g is body g + 1 there, with the geom's frame as the body's inertial frame."""
+        rd = self._ray_data
+        rd.geom_xpos[:] = rd.xipos[1:] = xpos
+        rd.geom_xmat[:] = rd.ximat[1:] = xmat
 
     def segment_ends(self, snapshot: np.ndarray) -> np.ndarray:
         """(..., 2G, 3) ends of the geoms' swept-sphere segments from snapshots (..., G + B, 12).
@@ -516,8 +520,10 @@ def mujoco_cast(
     return np.where(geomid >= 0, dist, np.inf)
 
 
-def _rows(ids: np.ndarray) -> slice | np.ndarray:
-    """``ids`` as a slice when they are consecutive (indexing then gives a view), else as is."""
+def index_rows(ids) -> slice | np.ndarray:
+    """``ids`` as a slice when they are consecutive (indexing then gives a view), else as an
+    index array: for per-step reads and writes of a few rows of ``MjData`` arrays."""
+    ids = np.asarray(ids, dtype=int)
     if len(ids) and np.array_equal(ids, np.arange(ids[0], ids[0] + len(ids))):
         return slice(int(ids[0]), int(ids[0]) + len(ids))
     return ids
