@@ -11,8 +11,8 @@ from gymnasium import spaces
 
 from slamgym import constants as C
 from slamgym.envs.free_space import FreeSpace, scenario_free_space
+from slamgym.envs.navigate_scan import EVERY, NOBODY, merge_hits, people_columns, reduce_scan
 from slamgym.envs.slam_env import SlamEnv, parse_start_pose, wheel_commands
-from slamgym.physics import check_physics
 
 #: the VLP-16 rings cast for the scan (deg): the four lowest-looking of the sensor's 16; the
 #: upper rings only see what is taller than the sensor (0.96 m), which the lower ones see too
@@ -30,6 +30,9 @@ CULL_SLACK = 1e-6
 #: beyond the range too, and a return of theirs would need a noise draw of 1 m (50 σ) to come
 #: back within it
 FAR_MARGIN = 1.0
+#: world heights (m) of the returns the scan keeps: above the floor, below what the robot
+#: passes under (float32, as numpy compared the float32 heights with these)
+BAND_Z = (np.float32(0.05), np.float32(1.3))
 NO_RAYS = np.zeros(0, dtype=np.intp)
 NO_RAYS.flags.writeable = False
 
@@ -280,7 +283,15 @@ class NavigateEnv(gym.Env):
         self._people_bounds()
         cfg = self.sim.lidar.config
         noise = cfg.range_noise_std if self._scan_noise is None else self._scan_noise
-        self._range_limits = (cfg.min_range, cfg.max_range, noise)
+        # float32 limits: numpy compared the float32 ranges with Python floats in float32
+        self._range_limits = (np.float32(cfg.min_range), np.float32(cfg.max_range), noise)
+        self._range32 = np.float32(self.scan_range)
+        self._scan_out = np.empty(360, dtype=np.float32)
+        self._all_rays = np.arange(len(self._dirs_lidar))
+        # buffers of the rays cast at the people: directions, mj_multiRay's geom ids, distances
+        self._ped_dirs = np.empty((len(self._dirs_lidar), 3))
+        self._ped_geomid = np.empty(len(self._dirs_lidar), dtype=np.int32)
+        self._ped_dist = np.empty(len(self._dirs_lidar))
 
     def _people_bounds(self) -> None:
         """One swept sphere per moving body, along its z axis, holding all its visible geoms.
@@ -308,7 +319,10 @@ class NavigateEnv(gym.Env):
         first = bodies[0] if bodies else 0
         self._ped_body_rows = slice(first, bodies[-1] + 1 if bodies else 0)  # xpos rows to read
         # (row in that slice, segment's lower and upper height, radius + float slack)
-        self._cull_bodies = [(b - first, *bounds[b][:2], bounds[b][2] + CULL_SLACK) for b in bodies]
+        self._cull_index = np.array([b - first for b in bodies], dtype=np.intp)
+        self._cull_bounds = np.array(
+            [(*bounds[b][:2], bounds[b][2] + CULL_SLACK) for b in bodies], dtype=float
+        ).reshape(-1, 3)  # segment's lower and upper height, radius + float slack
 
     # --- Gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -379,6 +393,7 @@ class NavigateEnv(gym.Env):
         d = sim.data
         if self._full_sensing:
             sim_obs = sim.step(np.array([v, w], dtype=np.float32))[0]
+            wheels = sim_obs["wheels"].tolist()
         else:
             m = sim.model
             d.ctrl[self._motor_l], d.ctrl[self._motor_r] = wheel_commands(v, w)
@@ -391,15 +406,17 @@ class NavigateEnv(gym.Env):
                     end += dt  # the float mj_step's clock will reach
                 sim._place_pedestrians(end)
             mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
-            check_physics(d, sim._warn0)
-            sim_obs = {"wheels": sim.encoders.read(d.qpos[sim._wheel_qpos])}
+            sim._physics()
+            wl, wr = d.qpos[sim._wheel_qpos].tolist()
+            wheels = sim.encoders.read_pair(wl, wr)
+            sim_obs = {"wheels": np.array(wheels)} if self.frontend is not None else None
         self._steps += 1
         T = self._pose()
         x, y = T[:2, 3].tolist()
         dx, dy = x - self._xy[0], y - self._xy[1]
         self._xy = (x, y)
         self._path += math.sqrt(dx * dx + dy * dy)
-        (l1, r1), (l0, r0) = sim_obs["wheels"].tolist(), self._wheels
+        (l1, r1), (l0, r0) = wheels, self._wheels
         self._wheels = (l1, r1)
         # wheel rim speeds (m/s), then base_link's linear and angular velocity
         dl = (l1 - l0) * C.WHEEL_RADIUS / C.LIDAR_PERIOD
@@ -481,19 +498,22 @@ class NavigateEnv(gym.Env):
         if self._peds:
             rays = self._people_rays(origin, T_lidar[:3, :3])
             if len(rays):
-                people = sim.lidar.dynamic.cast(sim.data, origin, dirs[rays], 2 * self.scan_range)
-                t[rays] = np.minimum(t[rays], people.astype(np.float32))
+                n = len(rays)
+                at, geomid, dist = self._ped_dirs[:n], self._ped_geomid[:n], self._ped_dist[:n]
+                np.take(dirs, rays, axis=0, out=at)
+                sim.lidar.dynamic.cast_into(
+                    sim.data, pose[0, :3], at, 2 * self.scan_range, geomid, dist
+                )  # pose[0, :3]: the origin, contiguous
+                merge_hits(t, rays, geomid, dist)
         r_min, r_max, noise = self._range_limits
         if noise > 0:  # normal(0, noise) is noise * standard_normal: the same draws and values
-            draw = self.np_random.standard_normal(out=self._noise_draw)
-            draw *= noise
-            t += draw.astype(np.float32)
-        ray = self._rays
-        z = ray[:, 2] + t * ray[:, 5]
-        keep = (t >= r_min) & (t <= r_max) & (z >= 0.05) & (z <= 1.3)
-        horizontal = np.where(keep, t * np.hypot(ray[:, 3], ray[:, 4]), np.inf)
-        nearest = horizontal.reshape(self._n_rings, 360).min(axis=0)
-        return np.minimum(nearest, self.scan_range) / self.scan_range
+            self.np_random.standard_normal(out=self._noise_draw)
+        out = self._scan_out
+        reduce_scan(
+            t, self._rays, self._noise_draw, noise, r_min, r_max, *BAND_Z, self._range32,
+            self._n_rings, out,
+        )  # fmt: skip
+        return out
 
     def _people_rays(self, origin: np.ndarray, R: np.ndarray) -> np.ndarray:
         """Indices of the scan rays that can hit a pedestrian (conservative), sorted.
@@ -506,51 +526,18 @@ class NavigateEnv(gym.Env):
         azimuth when d <= r). Only the 1° columns in those spans are cast: every other ray
         misses every pedestrian. People farther than ``scan_range + FAR_MARGIN`` (horizontally,
         where the scan measures) are not cast at: what they hide is out of range too. So the
-        scan is the same as casting all rays. Plain floats: three people are too few for numpy.
+        scan is the same as casting all rays. The loop is compiled: :func:`people_columns`.
         """
         d, rows = self.sim.data, self._ped_body_rows
-        xpos, xmat = d.xpos[rows].tolist(), d.xmat[rows].tolist()
-        (r00, r01, _), (r10, r11, _), (r20, r21, _) = R.tolist()
-        ox, oy, oz = origin.tolist()
         cols = self._cull_cols
-        marked = False
-        far = self.scan_range + FAR_MARGIN
-        for i, z_lo, z_hi, r in self._cull_bodies:
-            (px, py, pz), m = xpos[i], xmat[i]
-            px, py, pz = px - ox, py - oy, pz - oz
-            ax, ay, az = m[2], m[5], m[8]  # the body's z axis
-            # both ends of its segment, relative to the lidar (world axes)
-            ux, uy, uz = px + z_lo * ax, py + z_lo * ay, pz + z_lo * az
-            vx, vy, vz = px + z_hi * ax, py + z_hi * ay, pz + z_hi * az
-            if _origin_segment_distance(ux, uy, vx, vy) - r > far:
-                continue  # every point of it is farther than the scan's range, horizontally
-            # the ends in the lidar frame's xy (R^T v)
-            x1, y1 = r00 * ux + r10 * uy + r20 * uz, r01 * ux + r11 * uy + r21 * uz
-            x2, y2 = r00 * vx + r10 * vy + r20 * vz, r01 * vx + r11 * vy + r21 * vz
-            dist = _origin_segment_distance(x1, y1, x2, y2)  # to the axis' projection
-            if dist <= r:
-                return np.arange(len(self._dirs_lidar))
-            a1 = math.atan2(y1, x1)
-            span = (math.atan2(y2, x2) - a1 + math.pi) % (2.0 * math.pi) - math.pi
-            widen = math.asin(r / dist) + CULL_SLACK
-            lo = math.ceil(math.degrees(a1 + min(span, 0.0) - widen))
-            hi = math.floor(math.degrees(a1 + max(span, 0.0) + widen))
-            if hi < lo:  # narrower than a degree, between two columns
-                continue
-            if hi - lo >= 359:
-                return np.arange(len(self._dirs_lidar))
-            lo %= 360
-            hi %= 360
-            if not marked:
-                cols[:] = False
-                marked = True
-            if lo <= hi:
-                cols[:, lo : hi + 1] = True
-            else:  # the span wraps through 0°
-                cols[:, lo:] = True
-                cols[:, : hi + 1] = True
-        if not marked:  # nobody in range: the common case
+        seen = people_columns(
+            d.xpos[rows], d.xmat[rows], self._cull_index, self._cull_bounds, origin, R,
+            self.scan_range + FAR_MARGIN, CULL_SLACK, cols,
+        )  # fmt: skip
+        if seen == NOBODY:  # nobody in range: the common case
             return NO_RAYS
+        if seen == EVERY:
+            return self._all_rays
         return np.flatnonzero(cols)  # ray index = ring * 360 + column
 
     def _collision(self, T: np.ndarray) -> str | None:
@@ -624,14 +611,6 @@ def _pair(value, name: str) -> tuple[float, float]:
     if not (0 < lo <= hi and math.isfinite(hi)):
         raise ValueError(f"{name} = {value!r}; expected 0 < min <= max (m)")
     return lo, hi
-
-
-def _origin_segment_distance(x1: float, y1: float, x2: float, y2: float) -> float:
-    """Distance (m) from (0, 0) to the segment (x1, y1)-(x2, y2)."""
-    dx, dy = x2 - x1, y2 - y1
-    length2 = dx * dx + dy * dy
-    u = 0.0 if length2 == 0.0 else min(max(-(x1 * dx + y1 * dy) / length2, 0.0), 1.0)
-    return math.hypot(x1 + u * dx, y1 + u * dy)
 
 
 def _positive(value, name: str) -> None:

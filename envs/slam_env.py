@@ -16,7 +16,7 @@ from slamgym.envs.registration import episode_steps
 from slamgym.envs.route import RouteTracker
 from slamgym.envs.scenarios import get_scenario
 from slamgym.paths import asset_path
-from slamgym.physics import check_physics, warning_counts
+from slamgym.physics import PhysicsCheck, check_physics, warning_counts
 from slamgym.sensors.camera import Camera, CameraConfig
 from slamgym.sensors.encoders import WheelEncoders
 from slamgym.sensors.imu import Imu, ImuConfig
@@ -116,6 +116,7 @@ class SlamEnv(gym.Env):
         self.render_mode = render_mode
         self.model = mujoco.MjModel.from_xml_path(str(asset_path(self.spec_data.scene)))
         self.data = mujoco.MjData(self.model)
+        self._physics = PhysicsCheck(self.data)  # checked after every substep
         if abs(self.model.opt.timestep - C.PHYSICS_TIMESTEP) > 1e-12:
             raise ValueError(f"{self.spec_data.scene}: timestep must be {C.PHYSICS_TIMESTEP} s")
         self._ids()
@@ -193,6 +194,7 @@ class SlamEnv(gym.Env):
             self._ped_mocap.append(m.body_mocapid[bid])
             i += 1
         self._ped_rows = index_rows(self._ped_mocap)  # written every step
+        self._ped_mocap_ids = np.asarray(self._ped_mocap, dtype=np.intp)
         # wheel centres in base_link, for the slip diagnostic
         self._wheel_offsets = np.array([m.body_pos[b] for b in self._wheel_bodies])
 
@@ -233,7 +235,7 @@ class SlamEnv(gym.Env):
         d.time = 0.0
         d.qvel[:] = 0.0
         mujoco.mj_forward(m, d)
-        self._warn0 = warning_counts(d)
+        self._physics.rebase()
         self.encoders.reset(d.qpos[self._wheel_qpos])
         self.imu.reset(d.sensordata[self._quat], self.np_random)
         self._tracker = RouteTracker(self.route, self.spec_data.attempts, self.laps)
@@ -272,7 +274,7 @@ class SlamEnv(gym.Env):
             if self._ped_mocap:
                 self._place_pedestrians(d.time)
             mujoco.mj_step(m, d)
-            check_physics(d, self._warn0)
+            self._physics()
             # sensordata and geom poses are those of the state at the start of this substep
             self.imu.sample(
                 d.sensordata[self._gyro],
@@ -363,9 +365,7 @@ class SlamEnv(gym.Env):
     def _place_pedestrians(self, t: float) -> None:
         if not self._ped_mocap:
             return
-        xy, quat = self.pedestrians.mocap(t)
-        self.data.mocap_pos[self._ped_rows, :2] = xy
-        self.data.mocap_quat[self._ped_rows] = quat
+        self.pedestrians.place(t, self.data.mocap_pos, self.data.mocap_quat, self._ped_mocap_ids)
 
     # --- helpers for users --------------------------------------------------------------------
     def lidar_points(self, ranges: np.ndarray):

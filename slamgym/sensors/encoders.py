@@ -17,18 +17,24 @@ class WheelEncoders:
             raise ValueError(f"ticks_per_rev = {ticks_per_rev!r}; expected a positive integer")
         self.ticks_per_rev = int(ticks_per_rev)
         self.resolution = 2.0 * math.pi / self.ticks_per_rev  # rad per tick
-        self._zero = np.zeros(2)
+        self._zero = (0.0, 0.0)
 
     def reset(self, angles: np.ndarray) -> None:
         """Counting starts at zero from the given joint angles (left, right)."""
-        self._zero = np.array(angles, dtype=float)
+        za, zb = np.array(angles, dtype=float).tolist()
+        self._zero = (za, zb)
 
     def read(self, angles: np.ndarray) -> np.ndarray:
         """Quantised cumulative angles (rad) since reset, float64 (2,)."""
-        (a, b), (za, zb) = np.asarray(angles, dtype=float).tolist(), self._zero.tolist()
-        res = self.resolution
+        a, b = np.asarray(angles, dtype=float).tolist()
+        return np.array(self.read_pair(a, b))
+
+    def read_pair(self, a: float, b: float) -> tuple[float, float]:
+        """:meth:`read` of the joint angles ``a``, ``b`` (rad) as plain floats: NavigateEnv's
+        step. numpy's ``floor(...) * resolution``, value for value, NaN and inf kept."""
+        (za, zb), res = self._zero, self.resolution
         ta, tb = (a - za) / res, (b - zb) / res
-        if not (math.isfinite(ta) and math.isfinite(tb)):  # math.floor refuses nan and inf
-            return np.floor(np.array([ta, tb])) * res
-        # plain floats (this runs every step): numpy's floor(...) * res, value for value
-        return np.array([math.floor(ta) * res, math.floor(tb) * res])
+        # math.floor refuses nan and inf, which numpy's floor keeps
+        fa = math.floor(ta) if math.isfinite(ta) else ta
+        fb = math.floor(tb) if math.isfinite(tb) else tb
+        return fa * res, fb * res

@@ -312,10 +312,25 @@ class DynamicCaster:
         n = len(directions)
         if not self.active:
             return np.full(n, np.inf)
-        cutoff = float(min(cutoff, MJ_MAXVAL))
         geomid = np.empty(n, dtype=np.int32)
         dist = np.empty(n, dtype=np.float64)
-        origin = np.ascontiguousarray(origin, dtype=np.float64)
+        self.cast_into(data, np.ascontiguousarray(origin, dtype=np.float64), directions, cutoff,
+                       geomid, dist)  # fmt: skip
+        return np.where(geomid >= 0, dist, np.inf)
+
+    def cast_into(
+        self,
+        data: mujoco.MjData,
+        origin: np.ndarray,
+        directions: np.ndarray,
+        cutoff: float,
+        geomid: np.ndarray,
+        dist: np.ndarray,
+    ) -> None:
+        """:meth:`cast` into caller buffers, as ``mj_multiRay`` writes them: ``geomid`` (n,)
+        int32, -1 on a miss, and ``dist`` (n,) float64. ``origin`` (3,) and ``directions``
+        (n, 3) must be C-contiguous float64 (the navigation scan's hot path; no copies)."""
+        cutoff = float(min(cutoff, MJ_MAXVAL))
         if self._ray_model is not None:  # what cast_snapshot(snapshot(data)) does, copy-free
             model, rd = self._ray_model, self._ray_data
             self._load_compact(data.geom_xpos[self._geom_rows], data.geom_xmat[self._geom_rows])
@@ -323,9 +338,8 @@ class DynamicCaster:
             model, rd = self.model, data
         mujoco.mj_multiRay(
             model, rd, origin, directions.reshape(-1), self._geomgroup, 0, -1, geomid, dist,
-            None, n, cutoff,
+            None, len(directions), cutoff,
         )  # fmt: skip
-        return np.where(geomid >= 0, dist, np.inf)
 
     def cast_snapshot(
         self,

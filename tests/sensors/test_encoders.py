@@ -29,5 +29,9 @@ def test_read_is_numpys_floor_value_for_value_and_keeps_nan():
     for angles in rng.uniform(-500.0, 500.0, (200, 2)):
         expected = np.floor((angles - zero) / enc.resolution) * enc.resolution
         np.testing.assert_array_equal(enc.read(angles), expected)
+        np.testing.assert_array_equal(enc.read_pair(*angles.tolist()), expected)
+    for bad in ([np.inf, 1.0], [2.0, -np.inf], [np.nan, np.nan]):
+        expected = np.floor((np.array(bad) - zero) / enc.resolution) * enc.resolution
+        np.testing.assert_array_equal(enc.read_pair(*bad), expected)
     out = enc.read(np.array([np.nan, 1.0]))  # a diverged joint reads as nan, not an exception
     assert math.isnan(out[0]) and out[1] == pytest.approx(1.0 - (-1.9), abs=enc.resolution)
