@@ -11,8 +11,16 @@ from gymnasium import spaces
 
 from slamgym import constants as C
 from slamgym.envs.free_space import FreeSpace, scenario_free_space
-from slamgym.envs.navigate_scan import EVERY, NOBODY, merge_hits, people_columns, reduce_scan
+from slamgym.envs.navigate_scan import (
+    EVERY,
+    NOBODY,
+    floor_params,
+    merge_hits,
+    people_columns,
+    reduce_scan,
+)
 from slamgym.envs.slam_env import SlamEnv, parse_start_pose, wheel_commands
+from slamgym.sensors.raycast import StaticScene, ray_visible
 
 #: the VLP-16 rings cast for the scan (deg): the four lowest-looking of the sensor's 16; the
 #: upper rings only see what is taller than the sensor (0.96 m), which the lower ones see too
@@ -286,6 +294,20 @@ class NavigateEnv(gym.Env):
         # float32 limits: numpy compared the float32 ranges with Python floats in float32
         self._range_limits = (np.float32(cfg.min_range), np.float32(cfg.max_range), noise)
         self._range32 = np.float32(self.scan_range)
+        # The floor is met analytically, the rest of the static world in an Embree scene of
+        # its own (the floor's two big triangles make every ray's traversal ~30 % dearer).
+        # Its returns are all dropped (lower than 5 cm), so only what it hides matters, and
+        # that is the same: see reduce_scan.
+        m, d = self.sim.model, self.sim.data
+        planes = np.flatnonzero(
+            (m.geom_group == C.GROUP_STATIC)
+            & (m.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
+            & ray_visible(m)
+        )
+        level = len(planes) == 1 and d.geom_xmat[planes[0], 8] == 1.0
+        floor = int(planes[0]) if level else None
+        self._floor = floor_params(m, d, floor)
+        self._static = StaticScene(m, d, exclude=() if floor is None else (floor,))
         self._scan_out = np.empty(360, dtype=np.float32)
         self._all_rays = np.arange(len(self._dirs_lidar))
         # buffers of the rays cast at the people: directions, mj_multiRay's geom ids, distances
@@ -494,7 +516,7 @@ class NavigateEnv(gym.Env):
         rays64 = np.matmul(self._ray_basis, pose, out=self._rays64)  # the same values as
         self._rays[:] = rays64  # origin and dirs_lidar @ R^T written separately, in one pass
         dirs = rays64[:, 3:]
-        t = sim.lidar.static.cast_rays(self._rays)
+        t = self._static.cast_rays(self._rays)
         if self._peds:
             rays = self._people_rays(origin, T_lidar[:3, :3])
             if len(rays):
@@ -511,7 +533,7 @@ class NavigateEnv(gym.Env):
         out = self._scan_out
         reduce_scan(
             t, self._rays, self._noise_draw, noise, r_min, r_max, *BAND_Z, self._range32,
-            self._n_rings, out,
+            self._n_rings, self._floor, out,
         )  # fmt: skip
         return out
 

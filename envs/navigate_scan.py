@@ -21,24 +21,40 @@ import math
 import numpy as np
 from numba import njit
 
+from slamgym.sensors.raycast import PLANE_INFINITE_HALF_SIZE
+
 #: people_columns' answers
 NOBODY, SOME, EVERY = 0, 1, 2
 
 
 @njit(cache=True, nogil=True)
-def reduce_scan(t, rays, draw, noise, r_min, r_max, z_lo, z_hi, scan_range, n_rings, out):
-    """Write the normalised scan (360,) into ``out`` (float32) and add the noise to ``t``.
+def reduce_scan(t, rays, draw, noise, r_min, r_max, z_lo, z_hi, scan_range, n_rings, floor, out):
+    """Write the normalised scan (360,) into ``out`` (float32); ``t`` gets the floor and noise.
 
     ``t`` (R*360,) float32 hit distances along ``rays`` (R*360, 6) float32 ``[o, d]`` (world,
-    unit d), ray index ``ring * 360 + column``; ``draw`` (R*360,) float64 standard normal draws,
-    scaled by ``noise`` (m) and added in float32 when ``noise > 0`` (``t`` is updated in place,
-    as ``t += (draw * noise).astype(float32)``). A return is kept when its range lies in
-    [``r_min``, ``r_max``] and its world height in [``z_lo``, ``z_hi``]; each column keeps the
-    smallest horizontal range over the rings, clipped to ``scan_range`` and divided by it. The
-    limits must be float32 (numpy compares float32 arrays with Python floats in float32).
+    unit d), ray index ``ring * 360 + column``. When ``floor[0]`` is set, the floor rectangle
+    ``floor[1:]`` (:func:`floor_params`) is met analytically: ``t = min(t, floor hit)``. Then
+    ``draw`` (R*360,) float64 standard normal draws, scaled by ``noise`` (m), are added in
+    float32 when ``noise > 0`` (as ``t += (draw * noise).astype(float32)``). A return is kept
+    when its range lies in [``r_min``, ``r_max``] and its world height in [``z_lo``,
+    ``z_hi``]; each column keeps the smallest horizontal range over the rings, clipped to
+    ``scan_range`` and divided by it. The limits must be float32 (numpy compares float32
+    arrays with Python floats in float32).
     """
     inf = np.float32(np.inf)
     n = t.shape[0]
+    if floor[0] != 0.0:
+        z0, cx, cy, cs, sn, hx, hy = floor[1:]
+        for i in range(n):
+            oz, dz = float(rays[i, 2]), float(rays[i, 5])
+            if dz < 0.0 and oz > z0:
+                d = (z0 - oz) / dz
+                px = float(rays[i, 0]) + d * float(rays[i, 3]) - cx
+                py = float(rays[i, 1]) + d * float(rays[i, 4]) - cy
+                if abs(cs * px + sn * py) <= hx and abs(cs * py - sn * px) <= hy:
+                    tf = np.float32(d)
+                    if tf < t[i]:
+                        t[i] = tf
     if noise > 0:
         for i in range(n):
             t[i] = t[i] + np.float32(draw[i] * noise)
@@ -53,6 +69,21 @@ def reduce_scan(t, rays, draw, noise, r_min, r_max, z_lo, z_hi, scan_range, n_ri
                 if h < best:
                     best = h
         out[c] = min(best, scan_range) / scan_range
+
+
+def floor_params(model, data, geom: int | None) -> np.ndarray:
+    """:func:`reduce_scan`'s ``floor``: [1, height, centre x, y, cos, sin of its yaw, half
+    sizes x, y] (m, world) of a level plane geom, or zeros for none (``geom`` None)."""
+    out = np.zeros(8)
+    if geom is None:
+        return out
+    mat = data.geom_xmat[geom].reshape(3, 3)
+    if not np.allclose(mat[:, 2], [0.0, 0.0, 1.0], atol=1e-12):
+        raise ValueError(f"floor geom {geom} is not level (normal {mat[:, 2].tolist()})")
+    half = model.geom_size[geom, :2]
+    half = np.where(half > 0, half, PLANE_INFINITE_HALF_SIZE)  # as the Embree scene sizes it
+    out[:] = (1.0, data.geom_xpos[geom, 2], *data.geom_xpos[geom, :2], mat[0, 0], mat[1, 0], *half)
+    return out
 
 
 @njit(cache=True, nogil=True)

@@ -73,7 +73,7 @@ def _geom_label(model: mujoco.MjModel, geom_id: int) -> str:
     return f"geom {name or '<unnamed>'!r} (id {geom_id}, body {body or '<unnamed>'!r})"
 
 
-def _ray_visible(model: mujoco.MjModel) -> np.ndarray:
+def ray_visible(model: mujoco.MjModel) -> np.ndarray:
     """(ngeom,) bool: MuJoCo's ray functions skip geoms whose material / rgba alpha is 0."""
     alpha = model.geom_rgba[:, 3].copy()
     has_mat = model.geom_matid >= 0
@@ -92,18 +92,20 @@ def geomgroup_mask(groups: Iterable[int]) -> np.ndarray:
 
 
 def static_triangles(
-    model: mujoco.MjModel, data: mujoco.MjData, group: int = GROUP_STATIC
+    model: mujoco.MjModel, data: mujoco.MjData, group: int = GROUP_STATIC, exclude=()
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Triangulate the ray-visible geoms of ``group`` in their current world pose.
 
+    Geom ids in ``exclude`` are left out (NavigateEnv meets its floor analytically).
     ``data`` must hold the kinematics (call ``mj_forward`` first). Boxes give 12 triangles,
     planes a quad of their size (each zero half-size -> :data:`PLANE_INFINITE_HALF_SIZE`), meshes
     their own faces. Returns ``(vertices (V,3) float64, faces (F,3) int64, face_geom (F,) int)``.
     Raises :class:`RaycastError` naming the geom for any other type, and for a geom of the group
     on a body that can move (the scene is built once, so it would go stale).
     """
-    visible = _ray_visible(model)
+    visible = ray_visible(model)
     ids = np.flatnonzero((model.geom_group == group) & visible)
+    ids = ids[~np.isin(ids, np.asarray(exclude, dtype=int))]
     verts: list[np.ndarray] = []
     faces: list[np.ndarray] = []
     owners: list[np.ndarray] = []
@@ -154,6 +156,7 @@ class StaticScene:
     ``cast(origins, directions)`` returns float64 distances, ``np.inf`` on a miss. The LiDAR's
     hot path uses :meth:`cast_rays` on its own preallocated float32 ray buffer (no copies).
     ``nthreads`` (default 1) is used for building and casting; 0 lets Open3D use every core.
+    ``exclude``: geom ids to leave out.
     """
 
     def __init__(
@@ -162,11 +165,12 @@ class StaticScene:
         data: mujoco.MjData,
         nthreads: int = 1,
         group: int = GROUP_STATIC,
+        exclude=(),
     ) -> None:
         if int(nthreads) < 0:
             raise RaycastError(f"nthreads must be >= 0 (0 = all cores), got {nthreads}")
         self.nthreads = int(nthreads)
-        vertices, faces, self.face_geom = static_triangles(model, data, group)
+        vertices, faces, self.face_geom = static_triangles(model, data, group, exclude)
         self.n_triangles = len(faces)
         self._scene: o3d.t.geometry.RaycastingScene | None = None
         if self.n_triangles:
@@ -215,7 +219,7 @@ class DynamicCaster:
     def __init__(self, model: mujoco.MjModel, group: int = GROUP_DYNAMIC) -> None:
         self.model = model
         self.group = int(group)
-        self.geom_ids = np.flatnonzero((model.geom_group == group) & _ray_visible(model))
+        self.geom_ids = np.flatnonzero((model.geom_group == group) & ray_visible(model))
         for g in self.geom_ids:
             if model.body_weldid[model.geom_bodyid[g]] == 0:
                 raise RaycastError(

@@ -2,13 +2,24 @@
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
 from slamgym.envs.navigate import BAND_Z, FAR_MARGIN, NavigateEnv
-from slamgym.envs.navigate_scan import EVERY, NOBODY, SOME, merge_hits, people_columns, reduce_scan
+from slamgym.envs.navigate_scan import (
+    EVERY,
+    NOBODY,
+    SOME,
+    floor_params,
+    merge_hits,
+    people_columns,
+    reduce_scan,
+)
+from slamgym.sensors.raycast import StaticScene
 
 R_MIN, R_MAX, RANGE = 0.9, 100.0, 10.0
+NO_FLOOR = np.zeros(8)
 
 
 def numpy_scan(t, rays, draw, noise, n_rings):
@@ -29,7 +40,7 @@ def compiled_scan(t, rays, draw, noise, n_rings):
     t = t.copy()
     reduce_scan(
         t, rays, draw, noise, np.float32(R_MIN), np.float32(R_MAX), *BAND_Z, np.float32(RANGE),
-        n_rings, out,
+        n_rings, NO_FLOOR, out,
     )  # fmt: skip
     return out, t
 
@@ -64,6 +75,59 @@ def test_reduce_scan_equals_the_numpy_expressions(noise):
             np.testing.assert_array_equal(t_got, t_expected)  # the noise is added in place
             assert got.dtype == np.float32
             assert (got < 1).sum() > 10  # returns were kept, so the check has teeth
+
+
+def test_the_analytic_floor_is_where_embree_finds_it():
+    """A floor plane (rotated, off-centre) met analytically against Embree casting its quad."""
+    xml = """<mujoco><worldbody>
+      <geom name="floor" type="plane" size="6 4 0.1" pos="1 -2 0.25" euler="0 0 30"/>
+    </worldbody></mujoco>"""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    floor = floor_params(model, data, 0)
+    rng = np.random.default_rng(5)
+    n = 360 * 8
+    rays = np.empty((n, 6), dtype=np.float32)
+    rays[:, :2] = rng.uniform(-3, 3, (n, 2))
+    rays[:, 2] = rng.uniform(0.3, 2.0, n)
+    d = rng.normal(size=(n, 3))
+    rays[:, 3:] = d / np.linalg.norm(d, axis=1, keepdims=True)
+    embree = StaticScene(model, data).cast_rays(rays)
+    t = np.full(n, np.inf, dtype=np.float32)
+    compiled = compiled_scan_floor(t, rays, floor)
+    hit = np.isfinite(embree)
+    assert 0.2 * n < hit.sum() < 0.5 * n  # rays up, down, off the edges: a real mix
+    # the same rays hit, except within float error of the edges
+    x = rays[:, :3] + embree[:, None] * rays[:, 3:]
+    near_edge = np.zeros(n, dtype=bool)  # (only finite hits have a point to measure)
+    local = (x[hit, :2] - [1.0, -2.0]) @ data.geom_xmat[0].reshape(3, 3)[:2, :2]
+    near_edge[hit] = (np.abs(np.abs(local) - [6.0, 4.0]) < 1e-4).any(axis=1)
+    same = np.isfinite(compiled) == hit
+    assert (same | near_edge).all()
+    np.testing.assert_allclose(compiled[hit & same], embree[hit & same], rtol=1e-5)
+    assert (compiled[hit & same] > 0).all()
+    np.testing.assert_array_equal(floor_params(model, data, None), NO_FLOOR)
+
+
+def test_a_tilted_floor_is_refused():
+    xml = '<mujoco><worldbody><geom type="plane" size="1 1 .1" euler="5 0 0"/></worldbody></mujoco>'
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    with pytest.raises(ValueError, match="not level"):
+        floor_params(model, data, 0)
+
+
+def compiled_scan_floor(t, rays, floor):
+    """The floor-only part of reduce_scan: t after the floor (no noise)."""
+    t = t.copy()
+    out = np.empty(360, dtype=np.float32)
+    reduce_scan(
+        t, rays, np.zeros(len(t)), 0.0, np.float32(R_MIN), np.float32(R_MAX), *BAND_Z,
+        np.float32(RANGE), len(t) // 360, floor, out,
+    )  # fmt: skip
+    return t
 
 
 def test_merge_hits_keeps_the_nearer_return():
