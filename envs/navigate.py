@@ -11,14 +11,7 @@ from gymnasium import spaces
 
 from slamgym import constants as C
 from slamgym.envs.free_space import FreeSpace, scenario_free_space
-from slamgym.envs.navigate_scan import (
-    EVERY,
-    NOBODY,
-    floor_params,
-    merge_hits,
-    people_columns,
-    reduce_scan,
-)
+from slamgym.envs.navigate_scan import floor_params, merge_hits, people_rays, reduce_scan
 from slamgym.envs.slam_env import SlamEnv, parse_start_pose, wheel_commands
 from slamgym.sensors.raycast import StaticScene, ray_visible
 
@@ -41,8 +34,6 @@ FAR_MARGIN = 1.0
 #: world heights (m) of the returns the scan keeps: above the floor, below what the robot
 #: passes under (float32, as numpy compared the float32 heights with these)
 BAND_Z = (np.float32(0.05), np.float32(1.3))
-NO_RAYS = np.zeros(0, dtype=np.intp)
-NO_RAYS.flags.writeable = False
 
 
 class NavigateEnv(gym.Env):
@@ -187,6 +178,7 @@ class NavigateEnv(gym.Env):
         self.speed_scale = np.array([max_linear_speed, max_angular_speed])
         self._speed = (float(max_linear_speed), float(max_angular_speed))
         self._motor_l, self._motor_r = (int(i) for i in self.sim._motors)
+        self._wheel_q = tuple(int(i) for i in self.sim._wheel_qpos)
         self.scan_range = float(scan_range)
         self.pose_source = pose_source
         self.weights = (progress_weight, time_penalty, goal_reward, collision_penalty)
@@ -309,9 +301,9 @@ class NavigateEnv(gym.Env):
         self._floor = floor_params(m, d, floor)
         self._static = StaticScene(m, d, exclude=() if floor is None else (floor,))
         self._scan_out = np.empty(360, dtype=np.float32)
-        self._all_rays = np.arange(len(self._dirs_lidar))
         # buffers of the rays cast at the people: directions, mj_multiRay's geom ids, distances
         self._ped_dirs = np.empty((len(self._dirs_lidar), 3))
+        self._ped_index = np.empty(len(self._dirs_lidar), dtype=np.intp)
         self._ped_geomid = np.empty(len(self._dirs_lidar), dtype=np.int32)
         self._ped_dist = np.empty(len(self._dirs_lidar))
 
@@ -429,8 +421,10 @@ class NavigateEnv(gym.Env):
                 sim._place_pedestrians(end)
             mujoco.mj_step(m, d, nstep=C.SUBSTEPS)
             sim._physics()
-            wl, wr = d.qpos[sim._wheel_qpos].tolist()
-            wheels = sim.encoders.read_pair(wl, wr)
+            qpos = d.qpos
+            wheels = sim.encoders.read_pair(
+                qpos.item(self._wheel_q[0]), qpos.item(self._wheel_q[1])
+            )
             sim_obs = {"wheels": np.array(wheels)} if self.frontend is not None else None
         self._steps += 1
         T = self._pose()
@@ -518,11 +512,10 @@ class NavigateEnv(gym.Env):
         dirs = rays64[:, 3:]
         t = self._static.cast_rays(self._rays)
         if self._peds:
-            rays = self._people_rays(origin, T_lidar[:3, :3])
+            rays, at = self._people_rays(origin, T_lidar[:3, :3], dirs)
             if len(rays):
                 n = len(rays)
-                at, geomid, dist = self._ped_dirs[:n], self._ped_geomid[:n], self._ped_dist[:n]
-                np.take(dirs, rays, axis=0, out=at)
+                geomid, dist = self._ped_geomid[:n], self._ped_dist[:n]
                 sim.lidar.dynamic.cast_into(
                     sim.data, pose[0, :3], at, 2 * self.scan_range, geomid, dist
                 )  # pose[0, :3]: the origin, contiguous
@@ -537,8 +530,9 @@ class NavigateEnv(gym.Env):
         )  # fmt: skip
         return out
 
-    def _people_rays(self, origin: np.ndarray, R: np.ndarray) -> np.ndarray:
-        """Indices of the scan rays that can hit a pedestrian (conservative), sorted.
+    def _people_rays(self, origin: np.ndarray, R: np.ndarray, dirs: np.ndarray):
+        """The scan rays that can hit a pedestrian (conservative): (indices (N,) sorted, their
+        world directions (N, 3) from ``dirs``), views of buffers reused by the next call.
 
         ``origin`` (3,) and ``R`` (3,3) are the lidar's world pose; the people are read where
         ``sim.data`` has them. Each moving body is bounded by a swept sphere along its z axis
@@ -548,19 +542,15 @@ class NavigateEnv(gym.Env):
         azimuth when d <= r). Only the 1° columns in those spans are cast: every other ray
         misses every pedestrian. People farther than ``scan_range + FAR_MARGIN`` (horizontally,
         where the scan measures) are not cast at: what they hide is out of range too. So the
-        scan is the same as casting all rays. The loop is compiled: :func:`people_columns`.
+        scan is the same as casting all rays. The loop is compiled: :func:`people_rays`.
         """
         d, rows = self.sim.data, self._ped_body_rows
-        cols = self._cull_cols
-        seen = people_columns(
+        n = people_rays(
             d.xpos[rows], d.xmat[rows], self._cull_index, self._cull_bounds, origin, R,
-            self.scan_range + FAR_MARGIN, CULL_SLACK, cols,
+            self.scan_range + FAR_MARGIN, CULL_SLACK, self._cull_cols, dirs, self._ped_index,
+            self._ped_dirs,
         )  # fmt: skip
-        if seen == NOBODY:  # nobody in range: the common case
-            return NO_RAYS
-        if seen == EVERY:
-            return self._all_rays
-        return np.flatnonzero(cols)  # ray index = ring * 360 + column
+        return self._ped_index[:n], self._ped_dirs[:n]
 
     def _collision(self, T: np.ndarray) -> str | None:
         """Name of what the robot is pushing against (see Episode end), or None."""

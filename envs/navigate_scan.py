@@ -5,7 +5,8 @@ after the physics has run (cold caches). These loops replace about twenty such c
 
 * :func:`reduce_scan`: range noise, the sensor's range and height limits, the horizontal range
   and the nearest return per azimuth column, as ``NavigateEnv`` defines the scan;
-* :func:`people_columns`: which 1° columns can see a pedestrian (a conservative cull);
+* :func:`people_rays` (:func:`people_columns`): which rays can see a pedestrian (a
+  conservative cull over the 1° columns), gathered for ``mj_multiRay``;
 * :func:`merge_hits`: the people's returns merged into the static scene's.
 
 Both are written to give numpy's float32 results bit for bit (tested against the numpy
@@ -107,6 +108,26 @@ def _segment_distance(x1, y1, x2, y2):
     if length2 != 0.0:
         u = min(max(-(x1 * dx + y1 * dy) / length2, 0.0), 1.0)
     return math.hypot(x1 + u * dx, y1 + u * dy)
+
+
+@njit(cache=True, nogil=True)
+def people_rays(xpos, xmat, rows, bounds, origin, R, far, slack, cols, dirs, index, at):
+    """The rays that can hit a pedestrian: their indices into ``index`` and their directions
+    ``dirs[index]`` into ``at`` (N, 3); returns how many. ``cols`` (rings, 360) is scratch;
+    the other arguments are :func:`people_columns`'."""
+    seen = people_columns(xpos, xmat, rows, bounds, origin, R, far, slack, cols)
+    if seen == NOBODY:
+        return 0
+    n_rings = cols.shape[0]
+    k = 0
+    for r in range(n_rings):
+        for c in range(360):
+            if seen == EVERY or cols[r, c]:
+                i = r * 360 + c
+                index[k] = i
+                at[k, 0], at[k, 1], at[k, 2] = dirs[i, 0], dirs[i, 1], dirs[i, 2]
+                k += 1
+    return k
 
 
 @njit(cache=True, nogil=True)

@@ -193,14 +193,15 @@ def test_pedestrian_ray_culling_keeps_every_hit():
             origin, R = T[:3, 3], T[:3, :3]
             dirs = env._dirs_lidar @ R.T
             every = caster.cast(env.sim.data, origin, dirs, 3.0 * env.scan_range)
-            cast = env._people_rays(origin, R)
+            cast, cast_dirs = env._people_rays(origin, R, dirs)
+            np.testing.assert_array_equal(cast_dirs, dirs[cast])
             horizontal = every * np.hypot(dirs[:, 0], dirs[:, 1])
             hit = np.flatnonzero(horizontal <= env.scan_range + FAR_MARGIN)
             assert np.isin(hit, cast).all(), (seed, np.setdiff1d(hit, cast))
             state = env.np_random.bit_generator.state
             culled = env._scan(pose)
             env.np_random.bit_generator.state = state
-            with patch.object(env, "_people_rays", lambda origin, R: every_ray):
+            with patch.object(env, "_people_rays", lambda o, R, dirs: (every_ray, dirs)):
                 np.testing.assert_array_equal(culled, env._scan(pose))
             hits, kept, total = hits + len(hit), kept + len(cast), total + len(dirs)
             if term or trunc:
@@ -209,14 +210,15 @@ def test_pedestrian_ray_culling_keeps_every_hit():
     assert kept < 0.1 * total  # and most rays were not cast at them
     # the sensor inside a person's bound: every ray is cast
     centre = env.sim.data.geom_xpos[caster.geom_ids[0]]
-    assert len(env._people_rays(centre, np.eye(3))) == len(env._dirs_lidar)
+    everywhere, _ = env._people_rays(centre, np.eye(3), env._dirs_lidar)
+    np.testing.assert_array_equal(everywhere, every_ray)
     # from where everybody is out of range, no ray is cast at the people
     people = env.sim.data.mocap_pos[:, :2]
     cells = env._free_cells
     gap = np.min(np.linalg.norm(cells[:, None] - people[None], axis=2), axis=1)
     assert gap.max() > env.scan_range + FAR_MARGIN + 0.5  # the hall has such a place
     away = np.array([*cells[np.argmax(gap)], centre[2]])
-    assert len(env._people_rays(away, np.eye(3))) == 0
+    assert len(env._people_rays(away, np.eye(3), env._dirs_lidar)[0]) == 0
 
 
 def test_people_stand_where_their_loops_put_them_at_the_step_end():
