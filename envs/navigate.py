@@ -103,21 +103,24 @@ class NavigateEnv(gym.Env):
     ``collision``, ``collision_with`` (geom name or None), ``path_length_m`` (ground-truth
     metres driven this episode), ``pose_estimate`` (4×4 world<-base_link the observation used).
 
-    **Speed** (``benchmarks/bench_navigate.py``, one core, random actions): ~950-1,100
-    steps/s on the project's machine, 7-8x a SlamEnv step in the same run (Dynamic's people
-    cost ~5 % of it). The 20 physics substeps cost ~0.3 ms per step
-    at rest and ~0.55 ms while the robot follows random commands (the solver iterates more
-    while it accelerates); the 4 × 360 = 1,440-ray Embree cast ~0.15-0.2 ms; the rest of a step
-    (scan reduction and noise, contacts, transforms, observation, info) ~0.15 ms, and in
-    Dynamic ~0.06 ms more for the people. 1,440 rays are 1/20 of the full scan; the physics is
-    not reduced (fewer substeps or a longer timestep would change the robot's dynamics, which
-    SlamEnv's 5 ms step was validated with). The scan is cast at the step's end pose (no motion
-    distortion, unlike SlamEnv's spinning scan). In Dynamic the pedestrians, which are
-    kinematic and collide with nothing, are placed once per step at its end time, before the
-    physics (so its kinematics puts them where the scan and the collision test see them), and
-    cast with MuJoCo's ray functions only on the 1° columns their bounds reach and only when
-    within ``scan_range`` + 1 m (a conservative cull: the scan is the same as casting every
-    ray at them).
+    **Speed** (``benchmarks/bench_navigate.py``, one core, random actions): ~1,050-1,150
+    steps/s on the project's machine when it is not loaded by other jobs (8-9x a SlamEnv step
+    in the same run; Dynamic's people cost ~5 % of a step). The 20 physics substeps cost
+    ~0.27 ms per step at rest and ~0.55 ms while the robot follows random commands (the solver
+    iterates more while it accelerates): about 60 % of a step, not reduced (fewer substeps or
+    a longer timestep would change the robot's dynamics, which SlamEnv's 5 ms step was
+    validated with). The 4 × 360 = 1,440-ray Embree cast costs ~0.15-0.2 ms (1/20 of the full
+    scan); the scan is cast at the step's end pose (no motion distortion, unlike SlamEnv's
+    spinning scan). The floor is not in that Embree scene: it is met analytically (its
+    returns, lower than 5 cm, are all dropped, so only what it hides matters, and that is the
+    same). The per-ray work after the cast (floor, noise, limits, nearest per column) and the
+    pedestrian cull are compiled loops (``slamgym.envs.navigate_scan``, numba), tested to give
+    numpy's float32 results bit for bit. In Dynamic the pedestrians, which are kinematic and
+    collide with nothing, are placed once per step at its end time, before the physics (so
+    its kinematics puts them where the scan and the collision test see them), and cast with
+    MuJoCo's ray functions only on the 1° columns their bounds reach and only when within
+    ``scan_range`` + 1 m (a conservative cull: the scan is the same as casting every ray at
+    them).
 
     **Reset options**: ``start_pose`` (x m, y m, yaw rad) and ``goal`` (x m, y m) replace the
     drawn ones (world frame; not checked against free space).
