@@ -11,7 +11,15 @@ from gymnasium import spaces
 
 from slamgym import constants as C
 from slamgym.envs.free_space import FreeSpace, scenario_free_space
-from slamgym.envs.navigate_scan import floor_params, merge_hits, people_rays, reduce_scan
+from slamgym.envs.navigate_loops import (
+    anyone_within,
+    floor_params,
+    merge_hits,
+    people_rays,
+    pose_matrix,
+    pushing,
+    reduce_scan,
+)
 from slamgym.envs.slam_env import SlamEnv, parse_start_pose, wheel_commands
 from slamgym.sensors.raycast import StaticScene, ray_visible
 
@@ -34,6 +42,7 @@ FAR_MARGIN = 1.0
 #: world heights (m) of the returns the scan keeps: above the floor, below what the robot
 #: passes under (float32, as numpy compared the float32 heights with these)
 BAND_Z = (np.float32(0.05), np.float32(1.3))
+FLOAT_TYPES = (np.dtype(np.float32), np.dtype(np.float64))
 
 
 class NavigateEnv(gym.Env):
@@ -114,7 +123,7 @@ class NavigateEnv(gym.Env):
     spinning scan). The floor is not in that Embree scene: it is met analytically (its
     returns, lower than 5 cm, are all dropped, so only what it hides matters, and that is the
     same). The per-ray work after the cast (floor, noise, limits, nearest per column) and the
-    pedestrian cull are compiled loops (``slamgym.envs.navigate_scan``, numba), tested to give
+    pedestrian cull are compiled loops (``slamgym.envs.navigate_loops``, numba), tested to give
     numpy's float32 results bit for bit. In Dynamic the pedestrians, which are kinematic and
     collide with nothing, are placed once per step at its end time, before the physics (so
     its kinematics puts them where the scan and the collision test see them), and cast with
@@ -218,8 +227,8 @@ class NavigateEnv(gym.Env):
         self._free_cells = self.free_space.cell_centres()
         self._scan_setup(tuple(float(e) for e in scan_rings_deg))
         # contact classification tables, by geom id
-        self._is_robot = (m.geom_group == C.GROUP_ROBOT_COLLISION).tolist()
-        self._is_static = (m.geom_group == C.GROUP_STATIC).tolist()
+        self._is_robot = m.geom_group == C.GROUP_ROBOT_COLLISION
+        self._is_static = m.geom_group == C.GROUP_STATIC
         self._peds = bool(len(self.sim._ped_mocap))
         if self._peds:
             self._ped_radius = float(
@@ -232,6 +241,7 @@ class NavigateEnv(gym.Env):
             )
             # squared reach of a person's centre that can touch the robot (with float slack)
             self._ped_reach2 = (self.robot_radius + self._ped_radius + CULL_SLACK) ** 2
+            self._ped_index_rows = np.arange(len(self.sim._ped_mocap))  # rows of poses()' xy
 
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
         low = np.concatenate([np.zeros(360), [0.0, -1.0, -1.0, -np.inf, -np.inf]])
@@ -240,7 +250,6 @@ class NavigateEnv(gym.Env):
         self.goal = np.zeros(2)
         self._steps = 0
         self._mat = np.zeros(9)
-        self._identity = np.eye(4)
 
     # --- set-up ---------------------------------------------------------------------------------
     def _robot_footprint(self) -> None:
@@ -397,11 +406,15 @@ class NavigateEnv(gym.Env):
     def step(self, action):
         if not hasattr(self, "_path"):
             raise RuntimeError("NavigateEnv.step() called before reset(); call env.reset() first")
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (2,):
-            raise ValueError(f"action {a.tolist()}; expected 2 finite numbers in [-1, 1]")
-        a0, a1 = float(a[0]), float(a[1])
+        if type(action) is np.ndarray and action.shape == (2,) and action.dtype in FLOAT_TYPES:
+            a0, a1 = action.tolist()  # the policy's float32 or float64 pair: exact floats
+        else:
+            a = np.asarray(action, dtype=np.float64)
+            if a.shape != (2,):
+                raise ValueError(f"action {a.tolist()}; expected 2 finite numbers in [-1, 1]")
+            a0, a1 = float(a[0]), float(a[1])
         if not (math.isfinite(a0) and math.isfinite(a1)):
+            a = np.asarray(action, dtype=np.float64)
             raise ValueError(f"action {a.tolist()}; expected 2 finite numbers in [-1, 1]")
         # plain floats: the same IEEE clip and products as numpy's on the (2,) array, cheaper
         v = min(max(a0, -1.0), 1.0) * self._speed[0]
@@ -468,12 +481,10 @@ class NavigateEnv(gym.Env):
     # --- pieces -----------------------------------------------------------------------------
     def _pose(self) -> np.ndarray:
         """world<-base_link now (4x4), from the free joint (MuJoCo's quaternion to matrix)."""
-        qpos = self.sim.data.qpos[self.sim._free_qpos : self.sim._free_qpos + 7]
-        mujoco.mju_quat2Mat(self._mat, qpos[3:7])
-        T = self._identity.copy()  # np.eye's Python overhead, every step, avoided
-        T[:3, :3] = self._mat.reshape(3, 3)
-        T[:3, 3] = qpos[:3]
-        return T
+        q = self.sim._free_qpos
+        qpos = self.sim.data.qpos
+        mujoco.mju_quat2Mat(self._mat, qpos[q + 3 : q + 7])
+        return pose_matrix(self._mat, qpos, q)
 
     def _true_distance(self, x: float, y: float) -> float:
         """Metres from base_link's (x, y) to the goal (plain floats: this runs every step)."""
@@ -558,32 +569,27 @@ class NavigateEnv(gym.Env):
     def _collision(self, T: np.ndarray) -> str | None:
         """Name of what the robot is pushing against (see Episode end), or None."""
         d, m = self.sim.data, self.sim.model
-        n = d.ncon
-        if n:  # a handful of contacts: a plain loop is cheaper than numpy here
-            robot, static = self._is_robot, self._is_static
+        if d.ncon:
             contact = d.contact
-            for (g1, g2), normal_z in zip(contact.geom[:n].tolist(), contact.frame[:n, 2].tolist()):
-                if abs(normal_z) >= SUPPORT_NORMAL_Z:
-                    continue  # support, not a push
-                if robot[g1] and static[g2]:
-                    other = g2
-                elif robot[g2] and static[g1]:
-                    other = g1
-                else:
-                    continue
+            other = pushing(
+                contact.geom, contact.frame, self._is_robot, self._is_static, SUPPORT_NORMAL_Z
+            )
+            if other >= 0:
                 return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, other) or f"geom{other}"
         if self._peds:
             if self._full_sensing:  # SlamEnv placed them at its last substep's start
                 xy, _ = self.sim.pedestrians.poses(float(d.time))
+                pos, rows = xy, self._ped_index_rows
             else:  # placed at the step's end time by step()
-                xy = d.mocap_pos[self.sim._ped_rows, :2]
+                xy, pos, rows = None, d.mocap_pos, self.sim._ped_mocap_ids
             # nobody within the robot's bounding circle + a person's radius: nobody touches a box
             (r00, r01, _, x), (r10, r11, _, y) = T[:2].tolist()
             bx, by = self._robot_centre
             cx, cy = r00 * bx + r01 * by + x, r10 * bx + r11 * by + y
-            reach = self._ped_reach2
-            if all((px - cx) ** 2 + (py - cy) ** 2 > reach for px, py in xy.tolist()):
+            if not anyone_within(pos, rows, cx, cy, self._ped_reach2):
                 return None
+            if xy is None:
+                xy = d.mocap_pos[self.sim._ped_rows, :2]
             local = (xy - T[:2, 3]) @ T[:2, :2]  # people in base_link
             gap = np.maximum(np.abs(local - self._box_centre) - self._box_half, 0.0)  # (B, P, 2)
             close = np.hypot(gap[..., 0], gap[..., 1]) < self._ped_radius
