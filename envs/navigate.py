@@ -514,7 +514,8 @@ class NavigateEnv(gym.Env):
         return obs, est
 
     def _scan(self, T: np.ndarray) -> np.ndarray:
-        """(360,) nearest horizontal return per degree over the scan rings, / scan_range."""
+        """(360,) nearest horizontal return per degree over the scan rings, / scan_range
+        (float32; a buffer the next call overwrites)."""
         sim = self.sim
         T_lidar = T @ sim.extrinsics["lidar"]
         origin = T_lidar[:3, 3]

@@ -199,7 +199,7 @@ def test_pedestrian_ray_culling_keeps_every_hit():
             hit = np.flatnonzero(horizontal <= env.scan_range + FAR_MARGIN)
             assert np.isin(hit, cast).all(), (seed, np.setdiff1d(hit, cast))
             state = env.np_random.bit_generator.state
-            culled = env._scan(pose)
+            culled = env._scan(pose).copy()  # _scan reuses its output buffer
             env.np_random.bit_generator.state = state
             with patch.object(env, "_people_rays", lambda o, R, dirs: (every_ray, dirs)):
                 np.testing.assert_array_equal(culled, env._scan(pose))
