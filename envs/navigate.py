@@ -14,6 +14,7 @@ from slamgym.envs.free_space import FreeSpace, scenario_free_space
 from slamgym.envs.navigate_loops import (
     anyone_within,
     floor_params,
+    lidar_rays,
     merge_hits,
     people_rays,
     pose_matrix,
@@ -285,9 +286,7 @@ class NavigateEnv(gym.Env):
         )
         self._dirs_lidar = dirs.reshape(-1, 3)  # (R*360, 3) in the lidar frame
         self._n_rings = len(rings)
-        # [1, direction] per ray: one matmul with [origin, 0; 0, R^T] gives the world rays
-        self._ray_basis = np.hstack([np.ones((len(self._dirs_lidar), 1)), self._dirs_lidar])
-        self._ray_pose = np.zeros((4, 6))
+        self._extrinsics = np.ascontiguousarray(self.sim.extrinsics["lidar"])
         self._rays64 = np.empty((len(self._dirs_lidar), 6))
         self._rays = np.empty((len(self._dirs_lidar), 6), dtype=np.float32)
         self._noise_draw = np.empty(len(self._dirs_lidar))
@@ -517,13 +516,9 @@ class NavigateEnv(gym.Env):
         """(360,) nearest horizontal return per degree over the scan rings, / scan_range
         (float32; a buffer the next call overwrites)."""
         sim = self.sim
-        T_lidar = T @ sim.extrinsics["lidar"]
-        origin = T_lidar[:3, 3]
-        pose = self._ray_pose
-        pose[0, :3] = origin
-        pose[1:, 3:] = T_lidar[:3, :3].T
-        rays64 = np.matmul(self._ray_basis, pose, out=self._rays64)  # the same values as
-        self._rays[:] = rays64  # origin and dirs_lidar @ R^T written separately, in one pass
+        rays64 = self._rays64
+        T_lidar = lidar_rays(T, self._extrinsics, self._dirs_lidar, rays64, self._rays)
+        origin = rays64[0, :3]  # contiguous, as mj_multiRay wants it
         dirs = rays64[:, 3:]
         t = self._static.cast_rays(self._rays)
         if self._peds:
@@ -531,9 +526,7 @@ class NavigateEnv(gym.Env):
             if len(rays):
                 n = len(rays)
                 geomid, dist = self._ped_geomid[:n], self._ped_dist[:n]
-                sim.lidar.dynamic.cast_into(
-                    sim.data, pose[0, :3], at, 2 * self.scan_range, geomid, dist
-                )  # pose[0, :3]: the origin, contiguous
+                sim.lidar.dynamic.cast_into(sim.data, origin, at, 2 * self.scan_range, geomid, dist)
                 merge_hits(t, rays, geomid, dist)
         r_min, r_max, noise = self._range_limits
         if noise > 0:  # normal(0, noise) is noise * standard_normal: the same draws and values

@@ -11,11 +11,15 @@ physics has run (cold caches). These loops replace about thirty such calls:
 * :func:`merge_hits`: the people's returns merged into the static scene's;
 * :func:`pushing` and :func:`anyone_within`: the collision test's contact scan and its
   pedestrian pre-check;
-* :func:`pose_matrix`: the 4x4 pose from MuJoCo's rotation matrix and the free joint.
+* :func:`pose_matrix`: the 4x4 pose from MuJoCo's rotation matrix and the free joint;
+* :func:`lidar_rays`: the sensor's world pose and the scan's world rays.
 
 They do the same operations in the same order as the numpy or plain-Python code they
 replaced, in float32 where numpy computes in float32, so the results are equal bit for bit
-(tested in ``tests/envs/test_navigate_loops.py``). ``cache=True`` keeps the machine code next
+(tested in ``tests/envs/test_navigate_loops.py``). The exception is :func:`lidar_rays`, whose
+sums are not BLAS's (which fuses multiply-adds, depending on the CPU): its float64 rays differ
+from a matmul's in the last bit, its float32 rays, what Embree casts, are the same (none of
+26 million differed over a 3,000-step rollout). ``cache=True`` keeps the machine code next
 to this file, so only the first import on a machine compiles (a few seconds).
 """
 
@@ -224,3 +228,22 @@ def pose_matrix(mat, qpos, adr):
         T[i, 3] = qpos[adr + i]
     T[3, 3] = 1.0
     return T
+
+
+@njit(cache=True, nogil=True)
+def lidar_rays(T, E, dirs, rays64, rays32):
+    """World rays ``[origin, R d]`` of the sensor-frame unit directions ``dirs`` (N, 3), as
+    float64 ``rays64`` and float32 ``rays32`` (N, 6), for the body pose ``T`` and the sensor's
+    extrinsics ``E`` (4x4, body<-sensor). Returns the sensor's world pose ``T @ E`` (4x4)."""
+    L = np.empty((4, 4))
+    for i in range(4):
+        for j in range(4):
+            L[i, j] = T[i, 0] * E[0, j] + T[i, 1] * E[1, j] + T[i, 2] * E[2, j] + T[i, 3] * E[3, j]
+    for k in range(dirs.shape[0]):
+        dx, dy, dz = dirs[k, 0], dirs[k, 1], dirs[k, 2]
+        for a in range(3):
+            rays64[k, a] = L[a, 3]
+            rays64[k, 3 + a] = dx * L[a, 0] + dy * L[a, 1] + dz * L[a, 2]
+        for a in range(6):
+            rays32[k, a] = rays64[k, a]
+    return L

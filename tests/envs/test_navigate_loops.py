@@ -13,6 +13,7 @@ from slamgym.envs.navigate_loops import (
     SOME,
     anyone_within,
     floor_params,
+    lidar_rays,
     merge_hits,
     people_columns,
     pose_matrix,
@@ -278,3 +279,26 @@ def test_anyone_within_reads_only_the_given_rows():
     assert not anyone_within(pos, np.array([1]), 0.0, 0.0, np.nextafter(25.0, 0))
     assert not anyone_within(pos, np.array([1, 2]), 10.0, 10.0, 1.0)
     assert anyone_within(pos, np.array([1, 2]), 1.5, 1.0, 0.5)
+
+
+def test_lidar_rays_are_numpys_in_float32():
+    """The sensor pose and world rays against numpy's matmuls: float64 within rounding, and the
+    float32 rays Embree casts equal (sums in another order almost never change a float32)."""
+    env = NavigateEnv("Static")
+    E, dirs = env._extrinsics, env._dirs_lidar
+    rng = np.random.default_rng(9)
+    rays64, rays32 = np.empty((len(dirs), 6)), np.empty((len(dirs), 6), dtype=np.float32)
+    differ = 0
+    for _ in range(100):
+        T = np.eye(4)
+        T[:3, :3] = _rot(rng, 0.4)
+        T[:3, 3] = rng.uniform(-20, 20, 3)
+        L = lidar_rays(T, E, dirs, rays64, rays32)
+        expected_L = T @ E
+        expected = np.hstack(
+            [np.broadcast_to(expected_L[:3, 3], dirs.shape), dirs @ expected_L[:3, :3].T]
+        )
+        np.testing.assert_allclose(L, expected_L, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(rays64, expected, rtol=0, atol=1e-13)
+        differ += int((rays32 != expected.astype(np.float32)).sum())
+    assert differ <= 2  # of 864,000 values
