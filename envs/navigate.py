@@ -123,9 +123,9 @@ class NavigateEnv(gym.Env):
     scan); the scan is cast at the step's end pose (no motion distortion, unlike SlamEnv's
     spinning scan). The floor is not in that Embree scene: it is met analytically (its
     returns, lower than 5 cm, are all dropped, so only what it hides matters, and that is the
-    same). The per-ray work after the cast (floor, noise, limits, nearest per column) and the
-    pedestrian cull are compiled loops (``slamgym.envs.navigate_loops``, numba), tested to give
-    numpy's float32 results bit for bit. In Dynamic the pedestrians, which are kinematic and
+    same). The world rays, the per-ray work after the cast (floor, noise, limits, nearest per
+    column) and the pedestrian cull are compiled loops (``slamgym.envs.navigate_loops``,
+    numba), tested to give numpy's float32 results bit for bit. In Dynamic the pedestrians, which are kinematic and
     collide with nothing, are placed once per step at its end time, before the physics (so
     its kinematics puts them where the scan and the collision test see them), and cast with
     MuJoCo's ray functions only on the 1° columns their bounds reach and only when within
