@@ -125,12 +125,12 @@ class NavigateEnv(gym.Env):
     returns, lower than 5 cm, are all dropped, so only what it hides matters, and that is the
     same). The world rays, the per-ray work after the cast (floor, noise, limits, nearest per
     column) and the pedestrian cull are compiled loops (``slamgym.envs.navigate_loops``,
-    numba), tested to give numpy's float32 results bit for bit. In Dynamic the pedestrians, which are kinematic and
-    collide with nothing, are placed once per step at its end time, before the physics (so
-    its kinematics puts them where the scan and the collision test see them), and cast with
-    MuJoCo's ray functions only on the 1° columns their bounds reach and only when within
-    ``scan_range`` + 1 m (a conservative cull: the scan is the same as casting every ray at
-    them).
+    numba), tested to give numpy's float32 results bit for bit. In Dynamic the pedestrians,
+    which are kinematic and collide with nothing, are placed once per step at its end time,
+    before the physics (so its kinematics puts them where the scan and the collision test see
+    them), and cast with MuJoCo's ray functions only on the 1° columns their bounds reach and
+    only when within ``scan_range`` + 1 m (a conservative cull: the scan is the same as
+    casting every ray at them).
 
     **Reset options**: ``start_pose`` (x m, y m, yaw rad) and ``goal`` (x m, y m) replace the
     drawn ones (world frame; not checked against free space).
