@@ -220,7 +220,6 @@ class NavigateEnv(gym.Env):
         ):
             raise ValueError(f"scan_noise_std = {scan_noise_std!r}; expected a number >= 0 (m)")
         self._scan_noise = scan_noise_std
-        m = self.sim.model
         self._robot_footprint()
         self.free_space: FreeSpace = scenario_free_space(
             self.sim.spec_data.scene, round(self.robot_radius + SPAWN_MARGIN, 3)
@@ -242,7 +241,6 @@ class NavigateEnv(gym.Env):
             )
             # squared reach of a person's centre that can touch the robot (with float slack)
             self._ped_reach2 = (self.robot_radius + self._ped_radius + CULL_SLACK) ** 2
-            self._ped_index_rows = np.arange(len(self.sim._ped_mocap))  # rows of poses()' xy
 
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
         low = np.concatenate([np.zeros(360), [0.0, -1.0, -1.0, -np.inf, -np.inf]])
@@ -573,7 +571,7 @@ class NavigateEnv(gym.Env):
         if self._peds:
             if self._full_sensing:  # SlamEnv placed them at its last substep's start
                 xy, _ = self.sim.pedestrians.poses(float(d.time))
-                pos, rows = xy, self._ped_index_rows
+                pos, rows = xy, np.arange(len(xy))
             else:  # placed at the step's end time by step()
                 xy, pos, rows = None, d.mocap_pos, self.sim._ped_mocap_ids
             # nobody within the robot's bounding circle + a person's radius: nobody touches a box
@@ -583,7 +581,7 @@ class NavigateEnv(gym.Env):
             if not anyone_within(pos, rows, cx, cy, self._ped_reach2):
                 return None
             if xy is None:
-                xy = d.mocap_pos[self.sim._ped_rows, :2]
+                xy = d.mocap_pos[rows, :2]
             local = (xy - T[:2, 3]) @ T[:2, :2]  # people in base_link
             gap = np.maximum(np.abs(local - self._box_centre) - self._box_half, 0.0)  # (B, P, 2)
             close = np.hypot(gap[..., 0], gap[..., 1]) < self._ped_radius

@@ -21,7 +21,6 @@ from slamgym.sensors.camera import Camera, CameraConfig
 from slamgym.sensors.encoders import WheelEncoders
 from slamgym.sensors.imu import Imu, ImuConfig
 from slamgym.sensors.lidar import LidarConfig, Vlp16
-from slamgym.sensors.raycast import index_rows
 from slamgym.transforms import pose, pose_from_qpos, quat_to_mat, rpy_from_mat, yaw_quat
 
 
@@ -193,8 +192,7 @@ class SlamEnv(gym.Env):
         while (bid := name(m, mujoco.mjtObj.mjOBJ_BODY, f"{C.PEDESTRIAN_PREFIX}{i}")) >= 0:
             self._ped_mocap.append(m.body_mocapid[bid])
             i += 1
-        self._ped_rows = index_rows(self._ped_mocap)  # written every step
-        self._ped_mocap_ids = np.asarray(self._ped_mocap, dtype=np.intp)
+        self._ped_mocap_ids = np.asarray(self._ped_mocap, dtype=np.intp)  # written every substep
         # wheel centres in base_link, for the slip diagnostic
         self._wheel_offsets = np.array([m.body_pos[b] for b in self._wheel_bodies])
 

@@ -33,7 +33,6 @@ __all__ = [
     "RaycastError",
     "StaticScene",
     "geomgroup_mask",
-    "index_rows",
     "mujoco_cast",
     "static_triangles",
 ]
@@ -228,8 +227,8 @@ class DynamicCaster:
                 )
         self.body_ids = np.unique(model.geom_bodyid[self.geom_ids])
         # slices when the ids are consecutive: a snapshot (taken every step) then copies views
-        self._geom_rows = index_rows(self.geom_ids)
-        self._body_rows = index_rows(self.body_ids)
+        self._geom_rows = _index_rows(self.geom_ids)
+        self._body_rows = _index_rows(self.body_ids)
         self.active = bool(len(self.geom_ids))
         ids = self.geom_ids
         rbound = model.geom_rbound[ids].astype(np.float64)
@@ -318,8 +317,8 @@ class DynamicCaster:
             return np.full(n, np.inf)
         geomid = np.empty(n, dtype=np.int32)
         dist = np.empty(n, dtype=np.float64)
-        self.cast_into(data, np.ascontiguousarray(origin, dtype=np.float64), directions, cutoff,
-                       geomid, dist)  # fmt: skip
+        origin = np.ascontiguousarray(origin, dtype=np.float64)
+        self.cast_into(data, origin, directions, cutoff, geomid, dist)
         return np.where(geomid >= 0, dist, np.inf)
 
     def cast_into(
@@ -538,7 +537,7 @@ def mujoco_cast(
     return np.where(geomid >= 0, dist, np.inf)
 
 
-def index_rows(ids) -> slice | np.ndarray:
+def _index_rows(ids) -> slice | np.ndarray:
     """``ids`` as a slice when they are consecutive (indexing then gives a view), else as an
     index array: for per-step reads and writes of a few rows of ``MjData`` arrays."""
     ids = np.asarray(ids, dtype=int)

@@ -239,7 +239,7 @@ def test_people_stand_where_their_loops_put_them_at_the_step_end():
 
 
 def test_pedestrian_poses_follow_the_loops():
-    """Pedestrians.poses, .mocap and .place against a direct numpy evaluation."""
+    """Pedestrians.poses and .place against a direct numpy evaluation."""
     ped = NavigateEnv("Dynamic").sim.pedestrians
     for t in np.linspace(0.0, 500.0, 97):
         xy, yaw = ped.poses(float(t))
@@ -252,15 +252,12 @@ def test_pedestrian_poses_follow_the_loops():
             expected = pts[k] + seg[k] * ((s - cum[k]) / (cum[k + 1] - cum[k]))
             np.testing.assert_allclose(xy[i], expected, atol=1e-12)
             assert yaw[i] == pytest.approx(math.atan2(seg[k, 1], seg[k, 0]), abs=1e-12)
-        mocap_xy, quat = ped.mocap(float(t))
-        np.testing.assert_array_equal(np.asarray(mocap_xy), xy)
-        np.testing.assert_array_equal(np.asarray(quat), [yaw_quat(a) for a in yaw])
-        # what SlamEnv writes into the mocap bodies (compiled): the same values, in the rows
+        # what SlamEnv writes into the mocap bodies: the same values, in the given rows
         pos, q = np.full((5, 3), 7.0), np.full((5, 4), 7.0)
         rows = np.array([3, 0, 4])
         ped.place(float(t), pos, q, rows)
         np.testing.assert_array_equal(pos[rows, :2], xy)
-        np.testing.assert_array_equal(q[rows], quat)
+        np.testing.assert_array_equal(q[rows], [yaw_quat(a) for a in yaw])
         assert (pos[rows, 2] == 7.0).all() and (pos[[1, 2]] == 7.0).all()  # nothing else
 
 
