@@ -24,10 +24,11 @@ from slamgym.realism import Realism
 
 
 def effects() -> list[str]:
-    """The LiDAR effects the realistic profile turns on, one by one, then the tyres and IMU."""
+    """The LiDAR effects the realistic profile turns on, one by one, then the tyres, the IMU
+    and the floor."""
     real, ideal = Realism.realistic().lidar, Realism.ideal().lidar
     on = [f.name for f in fields(real) if getattr(real, f.name) != getattr(ideal, f.name)]
-    return [f"lidar.{name}" for name in on] + ["tyres", "imu"]
+    return [f"lidar.{name}" for name in on] + ["tyres", "imu", "floor"]
 
 
 def profiles() -> list[Realism]:

@@ -163,7 +163,7 @@ class NavigateEnv(gym.Env):
             isinstance(scan_noise_std, int | float) and scan_noise_std >= 0
         ):
             raise ValueError(f"scan_noise_std = {scan_noise_std!r}; expected a number >= 0 (m)")
-        self.sim = sim = HallSim(scenario)
+        self.sim = sim = HallSim(scenario, floor=self.realism.floor)
         self.render_mode = render_mode
         self.goal_distance = (lo, hi)
         self.goal_tolerance = float(goal_tolerance)

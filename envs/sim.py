@@ -18,8 +18,10 @@ from numba import njit
 from slamgym import constants as C
 from slamgym.envs.pedestrians import Pedestrians
 from slamgym.envs.scenarios import get_scenario
+from slamgym.envs.uneven_floor import uneven_floor_model
 from slamgym.paths import asset_path
 from slamgym.physics import PhysicsCheck, check_physics, warning_counts
+from slamgym.realism import FloorRealism
 from slamgym.transforms import pose, pose_from_qpos, quat_to_mat, rpy_from_mat, yaw_quat
 
 #: roll or pitch beyond this (rad) is tipped over
@@ -36,12 +38,21 @@ class HallSim:
     ``pedestrians``, and the ids tasks and sensors read: ``base_body``, ``free_qpos`` /
     ``free_qvel`` (the free joint's addresses), ``wheel_qpos`` (left, right), ``motors``,
     ``gyro`` / ``accel`` / ``quat`` (slices of ``data.sensordata``), ``ped_mocap_ids``,
-    ``wheel_offsets`` (wheel centres in base_link).
+    ``wheel_offsets`` (wheel centres in base_link), ``floor`` (the uneven floor's
+    :class:`~slamgym.floor.FloorField`, or None for the scene's flat one).
+
+    ``floor``: a :class:`~slamgym.realism.FloorRealism` that is uneven turns the scene's flat
+    floor pieces into height fields of one uneven floor (:mod:`slamgym.envs.uneven_floor`).
     """
 
-    def __init__(self, scenario: str) -> None:
+    def __init__(self, scenario: str, floor: FloorRealism | None = None) -> None:
         self.scenario = get_scenario(scenario)
-        self.model = mujoco.MjModel.from_xml_path(str(asset_path(self.scenario.scene)))
+        path = asset_path(self.scenario.scene)
+        self.floor = None
+        if floor is not None and floor.uneven:
+            self.model, self.floor = uneven_floor_model(path, floor)
+        else:
+            self.model = mujoco.MjModel.from_xml_path(str(path))
         self.data = mujoco.MjData(self.model)
         self._check = PhysicsCheck(self.data)
         if abs(self.model.opt.timestep - C.PHYSICS_TIMESTEP) > 1e-12:
@@ -88,6 +99,8 @@ class HallSim:
         self.wheel_qpos = np.array([m.jnt_qposadr[j] for j in jid])
         self._wheel_bodies = np.array([m.jnt_bodyid[j] for j in jid])
         self.wheel_offsets = np.array([m.body_pos[b] for b in self._wheel_bodies])
+        casters = [name(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in C.CASTER_BODIES]
+        self._caster_offsets = np.array([m.body_pos[b] for b in casters])
         self._tyre_geoms = [
             name(m, mujoco.mjtObj.mjOBJ_GEOM, g) for g in (C.LEFT_WHEEL_GEOM, C.RIGHT_WHEEL_GEOM)
         ]
@@ -128,7 +141,7 @@ class HallSim:
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
         q = self.free_qpos
-        d.qpos[q : q + 3] = [x, y, C.WHEEL_RADIUS]
+        d.qpos[q : q + 3] = [x, y, C.WHEEL_RADIUS + self._floor_lift(x, y, yaw)]
         d.qpos[q + 3 : q + 7] = yaw_quat(yaw)
         self.place_pedestrians(0.0)
         for _ in range(SETTLE_STEPS):
@@ -138,6 +151,17 @@ class HallSim:
         d.qvel[:] = 0.0
         mujoco.mj_forward(m, d)
         self._check.rebase()
+
+    def _floor_lift(self, x: float, y: float, yaw: float) -> float:
+        """How high (m) the uneven floor rises under the robot's wheels and casters at this
+        pose, so that it starts on the floor rather than in it (0 on the flat floor)."""
+        if self.floor is None:
+            return 0.0
+        c, s = math.cos(yaw), math.sin(yaw)
+        local = np.vstack([self.wheel_offsets[:, :2], self._caster_offsets[:, :2]])
+        px = x + c * local[:, 0] - s * local[:, 1]
+        py = y + s * local[:, 0] + c * local[:, 1]
+        return float(self.floor.height_at(px, py).max())
 
     def set_cmd_vel(self, v: float, w: float) -> None:
         """Command the motors with base_link's linear ``v`` (m/s) and angular ``w`` (rad/s)."""

@@ -120,7 +120,7 @@ class SlamEnv(gym.Env):
         self.realism = realism_profile(profile)
         self.laps = float(laps)
         self.render_mode = render_mode
-        self.sim = HallSim(scenario)
+        self.sim = HallSim(scenario, floor=self.realism.floor)
         self.spec_data = self.sim.scenario
         lidar_cfg = lidar or LidarConfig()
         if lidar_noise_std is not None:

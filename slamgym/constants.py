@@ -29,6 +29,7 @@ LEFT_MOTOR = "left_motor"
 RIGHT_MOTOR = "right_motor"
 LEFT_WHEEL_GEOM = "left_wheel_tyre"
 RIGHT_WHEEL_GEOM = "right_wheel_tyre"
+CASTER_BODIES = ("left_caster", "right_caster")
 LIDAR_SITE = "lidar"
 IMU_SITE = "imu"
 CAMERA = "front_camera"

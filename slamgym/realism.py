@@ -73,11 +73,24 @@ class LidarRealism:
     #: the datasheet names no reflectivity)
     threshold_range_m: float = 100.0
     threshold_reflectivity: float = 0.1
+    #: the beam's footprint straddles depth edges between two columns: the echo is the mix of
+    #: both surfaces (Hebert & Krotkov 1992, Image Vision Comput. 10:170; Tang et al. 2007)
+    mixed_pixels: bool = False
+    #: full horizontal beam divergence (mrad): no VLP-16 figure is published; the VLS-128
+    #: manual's Table F-1 gives 3.0 (H) x 1.5 (V), an HDL manual's "4 in x 2 in at 100 ft"
+    #: spot ~3.3 x 1.7 (an estimate for the VLP-16). The vertical 1.5 mrad is far inside the
+    #: 2° ring spacing, so only columns mix.
+    beam_divergence_mrad: float = 3.0
+    #: two surfaces closer than this along the beam return one merged echo at the energy-
+    #: weighted range; farther apart the stronger echo is reported (the "strongest return"
+    #: mode). The VLS-128 manual (§6.2.3) separates returns only "one meter or more" apart
+    #: (estimate for the VLP-16)
+    echo_merge_m: float = 1.0
 
     def __post_init__(self) -> None:
         _nonneg(
             self, "elevation_error_deg", "azimuth_error_deg", "range_offset_error_m",
-            "range_resolution_m",
+            "range_resolution_m", "beam_divergence_mrad", "echo_merge_m",
         )  # fmt: skip
         if not (self.threshold_range_m > 0 and 0 < self.threshold_reflectivity <= 1):
             raise ValueError(
@@ -89,7 +102,7 @@ class LidarRealism:
     @property
     def surface(self) -> bool:
         """Whether the scan needs the hits' normals and materials."""
-        return self.incidence_noise or self.dropout
+        return self.incidence_noise or self.dropout or self.mixed_pixels
 
 
 @dataclass(frozen=True)
@@ -125,6 +138,36 @@ class ImuRealism:
 
 
 @dataclass(frozen=True)
+class FloorRealism:
+    """The hall floor's unevenness (:mod:`slamgym.floor`): a height field that just meets DIN
+    18202 Table 3 ``din18202_row`` (0 = a perfect plane), the same hall in every episode."""
+
+    #: 0 (flat), 3 (the standard class of industrial floors) or 4 (increased requirements)
+    din18202_row: int = 0
+    #: grid spacing (m); wavelengths below twice it are absent (the tyres bridge them)
+    spacing_m: float = 0.1
+    #: this fraction of straightedge measurements meets the table's limits (a construction
+    #: choice: the standard gives limits, not a distribution)
+    quantile: float = 0.95
+    #: the hall's floor (fixed: every episode drives the same hall)
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.din18202_row not in (0, 3, 4):
+            raise ValueError(
+                f"FloorRealism.din18202_row = {self.din18202_row!r}; expected 0 (flat), 3 or 4"
+            )
+        if not (0.0 < self.quantile < 1.0):
+            raise ValueError(f"FloorRealism.quantile = {self.quantile!r}; expected in (0, 1)")
+        if not (math.isfinite(self.spacing_m) and 0.01 <= self.spacing_m <= 0.5):
+            raise ValueError(f"FloorRealism.spacing_m = {self.spacing_m!r}; expected 0.01..0.5")
+
+    @property
+    def uneven(self) -> bool:
+        return self.din18202_row != 0
+
+
+@dataclass(frozen=True)
 class Realism:
     """Every effect; see the module docstring. ``name`` labels the profile in outputs."""
 
@@ -132,6 +175,7 @@ class Realism:
     lidar: LidarRealism = field(default_factory=LidarRealism)
     tyres: TyreRealism = field(default_factory=TyreRealism)
     imu: ImuRealism = field(default_factory=ImuRealism)
+    floor: FloorRealism = field(default_factory=FloorRealism)
 
     @classmethod
     def ideal(cls) -> Realism:
@@ -154,6 +198,7 @@ class Realism:
                 # gives 16 cm on the floor at 6.5 m (83°), far noisier than real ground rings
                 incidence_noise=False,
                 dropout=True,
+                mixed_pixels=True,  # 3.0 mrad: estimate (VLS-128 / HDL figures)
             ),
             tyres=TyreRealism(
                 deflection_m=0.001,  # estimate: a solid polyurethane band under ~40 kg
@@ -165,14 +210,17 @@ class Realism:
                 accel_scale_error=0.003,  # estimate
                 misalignment_deg=0.05,  # ADIS16475 (a sibling): ±0.1° axis to axis, as 2 σ
             ),
+            floor=FloorRealism(din18202_row=3),  # DIN 18202's standard industrial floor
         )
 
     def without(self, effect: str) -> Realism:
         """This profile with one effect off, e.g. ``"lidar.dropout"`` or ``"tyres"``."""
         group, _, name = effect.partition(".")
         ideal = Realism.ideal()
-        if group not in ("lidar", "tyres", "imu"):
-            raise ValueError(f"effect {effect!r}; expected lidar[.x], tyres[.x] or imu[.x]")
+        if group not in ("lidar", "tyres", "imu", "floor"):
+            raise ValueError(
+                f"effect {effect!r}; expected lidar[.x], tyres[.x], imu[.x] or floor[.x]"
+            )
         part = getattr(self, group)
         if not name:
             return replace(self, name=f"{self.name}-{group}", **{group: getattr(ideal, group)})
@@ -186,7 +234,8 @@ class Realism:
     def is_ideal(self) -> bool:
         """No effect on: the simulation of :meth:`ideal`, bit for bit (nothing is drawn)."""
         ideal = Realism.ideal()
-        return (self.lidar, self.tyres, self.imu) == (ideal.lidar, ideal.tyres, ideal.imu)
+        mine = (self.lidar, self.tyres, self.imu, self.floor.uneven)
+        return mine == (ideal.lidar, ideal.tyres, ideal.imu, False)
 
     def as_dict(self) -> dict:
         return asdict(self)

@@ -7,7 +7,8 @@ elevation and reports the true range plus Gaussian noise. A unit differs, per
 * geometry: each laser leaves the rotor at its own height (the manual's per-laser table, which
   the driver corrects for) and has its own elevation, azimuth and range offset errors left
   after factory calibration (which the driver does not know);
-* the echo: range noise grows as the echo weakens on an oblique surface, weak echoes
+* the echo: a spot straddling a depth edge mixes both surfaces (:mod:`.mixed_pixels`), range
+  noise grows as the echo weakens on an oblique surface, weak echoes
   (dark, far or grazing: reflectivity x cos(incidence) / range^2 below the detector's
   threshold) are lost, and ranges are reported in the packet's 2 mm steps.
 """
@@ -18,6 +19,7 @@ import numpy as np
 from numba import njit
 
 from slamgym.realism import VLP16_VERTICAL_OFFSETS_M, LidarRealism
+from slamgym.sensors.mixed_pixels import EDGE_TOLERANCE_M, echoes
 from slamgym.sensors.reflectivity import PERSON_REFLECTIVITY, material_reflectivity
 
 #: cos(incidence) floor, against dividing by zero (a grazing echo is lost to the dropout first)
@@ -61,8 +63,8 @@ class LidarUnit:
         self._heights = np.asarray(origin_heights, dtype=np.float64)
         self._range_offsets = np.asarray(range_offsets, dtype=np.float32)[:, None]
         self.needs_surface = realism.surface
-        if realism.dropout and face_reflectivity is None:
-            raise ValueError("dropout needs the static scene's face_reflectivity")
+        if (realism.dropout or realism.mixed_pixels) and face_reflectivity is None:
+            raise ValueError("dropout and mixed pixels need the static scene's face_reflectivity")
         self._face_rho = (
             None
             if face_reflectivity is None
@@ -79,6 +81,9 @@ class LidarUnit:
         self._no_rho = np.zeros(1, dtype=np.float32)
         self._no_normals = np.zeros((1, 1, 3), dtype=np.float32)
         self._no_faces = np.zeros((1, 1), dtype=np.int64)
+        self._no_energy = np.zeros((1, 1), dtype=np.float32)
+        self._uniform = np.zeros((1, 1))
+        self._half_width = 0.5e-3 * realism.beam_divergence_mrad
 
     def fill_rays(self, origins, u, w, out: np.ndarray) -> None:
         """World rays (R, C, 6) float32 of every laser at every column's pose: ``origins``,
@@ -98,20 +103,33 @@ class LidarUnit:
     def measure(self, true, rays, surface, rng: np.random.Generator) -> np.ndarray:
         """Reported ranges (R, C) float32 (0 = no return) of the true hit distances ``true``
         (inf = nothing hit), the cast ``rays`` and ``surface`` = (static-scene distances,
-        hit normals, hit faces) or None; one standard normal drawn per ray."""
+        hit normals, hit faces) or None; one standard normal drawn per ray, then (with mixed
+        pixels) one uniform per ray for the depth edges' places."""
         lid = self.realism
         if self._noise is None or self._noise.shape != true.shape:
             self._noise = np.empty(true.shape, dtype=np.float32)
+            self._uniform = np.empty(true.shape, dtype=np.float64)
+            self._echo = np.empty(true.shape, dtype=np.float32)
+            self._energy = np.empty(true.shape, dtype=np.float32)
         out = np.empty(true.shape, dtype=np.float32)  # a new array: observations are kept
         rng.standard_normal(dtype=np.float32, out=self._noise)
-        if surface is None:  # neither incidence noise nor dropout: no surface is read
+        if surface is None:  # no surface effect: nothing of the surface is read
             t_static, normals, faces = true, self._no_normals, self._no_faces
         else:
             t_static, normals, faces = surface
-        rho = self._face_rho if self._face_rho is not None else self._no_rho
+        t_echo, energy = true, self._no_energy
+        if surface is not None and self._face_rho is not None:
+            if lid.mixed_pixels:
+                rng.random(out=self._uniform)
+            t_echo, energy = self._echo, self._energy
+            echoes(
+                true, rays, t_static, normals, faces, self._face_rho, self._uniform,
+                lid.mixed_pixels, self._half_width, 2.0 * np.pi / true.shape[1],
+                lid.echo_merge_m, EDGE_TOLERANCE_M, t_echo, energy,
+            )  # fmt: skip
         _measure(
-            true, rays, t_static, normals, faces, rho, self._noise, self._range_offsets[:, 0],
-            self._sigma, surface is not None, lid.incidence_noise,
+            true, t_echo, energy, rays, t_static, normals, faces, self._noise,
+            self._range_offsets[:, 0], self._sigma, surface is not None, lid.incidence_noise,
             self._threshold if lid.dropout else 0.0, np.float32(lid.range_resolution_m),
             *self._limits, out,
         )  # fmt: skip
@@ -120,23 +138,22 @@ class LidarUnit:
 
 @njit(cache=True, nogil=True)
 def _measure(
-    true, rays, t_static, normals, faces, rho, noise, offsets, sigma0, with_surface, incidence,
-    threshold, resolution, lo, hi, out,
+    true, t_echo, energy, rays, t_static, normals, faces, noise, offsets, sigma0, with_surface,
+    incidence, threshold, resolution, lo, hi, out,
 ):  # fmt: skip
-    """The echo of every ray (see LidarUnit.measure): range offset, noise sigma0 / cos(incidence)
-    when ``incidence`` (the echo's amplitude, and with it the timing's signal-to-noise ratio,
-    falls as cos(incidence)), dropout of echoes with reflectivity * cos(incidence) < threshold *
-    r^2 (threshold 0: none), quantisation to ``resolution`` (0: none), and the range limits
-    (out of them: 0)."""
+    """The reported range of every ray's echo ``t_echo`` (see LidarUnit.measure): range
+    offset, noise sigma0 / cos(incidence) when ``incidence`` (the echo's amplitude, and with it
+    the timing's signal-to-noise ratio, falls as cos(incidence)), dropout of echoes whose
+    ``energy`` (reflectivity * cos(incidence) / r^2) is below ``threshold`` (0: none),
+    quantisation to ``resolution`` (0: none), and the range limits (out of them: 0)."""
     for i in range(true.shape[0]):
         for j in range(true.shape[1]):
-            t = true[i, j]
+            t = t_echo[i, j]
             if not t < np.inf:
                 out[i, j] = 0.0
                 continue
-            person = with_surface and t < t_static[i, j]
             cos = 1.0
-            if with_surface and not person:
+            if incidence and true[i, j] < np.inf and not true[i, j] < t_static[i, j]:
                 dot = (
                     normals[i, j, 0] * rays[i, j, 3]
                     + normals[i, j, 1] * rays[i, j, 4]
@@ -144,11 +161,9 @@ def _measure(
                 )
                 cos = max(abs(dot), _MIN_COS)
             sigma = sigma0 / cos if incidence else sigma0
-            if threshold > 0.0:
-                reflect = rho[rho.shape[0] - 1] if person else rho[faces[i, j]]
-                if reflect * cos < threshold * t * t:
-                    out[i, j] = 0.0
-                    continue
+            if threshold > 0.0 and energy[i, j] < threshold:
+                out[i, j] = 0.0
+                continue
             r = t + offsets[i] + noise[i, j] * sigma
             if resolution > 0.0:
                 r = np.float32(round(r / resolution)) * resolution
@@ -185,7 +200,7 @@ def build_lidar_unit(lidar, model, realism: LidarRealism, draws) -> LidarUnit:
     else:
         heights = np.zeros(n)
     faces = None
-    if realism.dropout:
+    if realism.dropout or realism.mixed_pixels:
         geoms = np.asarray(lidar.static.face_geom)
         seen, index = np.unique(geoms, return_inverse=True)
         rho = np.array([material_reflectivity(model, int(g)) for g in seen])

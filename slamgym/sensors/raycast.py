@@ -102,7 +102,8 @@ def static_triangles(
     planes a quad of their size (each zero half-size -> :data:`PLANE_INFINITE_HALF_SIZE`), meshes
     their own faces. Returns ``(vertices (V,3) float64, faces (F,3) int64, face_geom (F,) int)``.
     Raises :class:`RaycastError` naming the geom for any other type, and for a geom of the group
-    on a body that can move (the scene is built once, so it would go stale).
+    on a body that can move (the scene is built once, so it would go stale). Height fields
+    give their top surface (:func:`hfield_surface`).
     """
     visible = ray_visible(model)
     ids = np.flatnonzero((model.geom_group == group) & visible)
@@ -129,6 +130,8 @@ def static_triangles(
             half = np.where(size[:2] > 0, size[:2], PLANE_INFINITE_HALF_SIZE)
             local = _QUAD_SIGNS * np.array([half[0], half[1], 0.0])
             tri = _QUAD_FACES
+        elif gtype == mujoco.mjtGeom.mjGEOM_HFIELD:
+            local, tri = hfield_surface(model, int(model.geom_dataid[g]))
         elif gtype == mujoco.mjtGeom.mjGEOM_MESH:
             mid = int(model.geom_dataid[g])
             va, vn = int(model.mesh_vertadr[mid]), int(model.mesh_vertnum[mid])
@@ -139,8 +142,8 @@ def static_triangles(
             type_name = mujoco.mjtGeom(gtype).name
             raise RaycastError(
                 f"{geom_label(model, g)} of type {type_name} is in the static group {group}; "
-                "the Embree scene supports box, plane and mesh geoms only. Model it as a box or "
-                f"a mesh, or move it to group {GROUP_DYNAMIC}."
+                "the Embree scene supports box, plane, height field and mesh geoms only. Model "
+                f"it as a box or a mesh, or move it to group {GROUP_DYNAMIC}."
             )
         verts.append(local @ mat.T + pos)
         faces.append(tri + n_verts)
@@ -149,6 +152,24 @@ def static_triangles(
     if not verts:
         return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64), np.zeros(0, dtype=int)
     return np.concatenate(verts), np.concatenate(faces), np.concatenate(owners)
+
+
+def hfield_surface(model: mujoco.MjModel, hid: int) -> tuple[np.ndarray, np.ndarray]:
+    """Height field ``hid``'s top surface in its geom's frame: the grid's vertices (V, 3) and
+    two triangles per cell split along the (x-, y-)-(x+, y+) diagonal, as MuJoCo's collision
+    and ``mj_ray`` meet it. Its sides and base are left out: a ray from above never meets them
+    before the top."""
+    nrow, ncol = int(model.hfield_nrow[hid]), int(model.hfield_ncol[hid])
+    sx, sy, sz, _ = model.hfield_size[hid]
+    adr = int(model.hfield_adr[hid])
+    z = model.hfield_data[adr : adr + nrow * ncol].astype(np.float64) * sz
+    gx, gy = np.meshgrid(np.linspace(-sx, sx, ncol), np.linspace(-sy, sy, nrow))
+    local = np.column_stack([gx.ravel(), gy.ravel(), z])
+    r, c = np.meshgrid(np.arange(nrow - 1), np.arange(ncol - 1), indexing="ij")
+    v00 = (r * ncol + c).ravel()
+    v01, v10, v11 = v00 + 1, v00 + ncol, v00 + ncol + 1
+    tri = np.concatenate([np.column_stack([v00, v01, v11]), np.column_stack([v00, v11, v10])])
+    return local, tri.astype(np.int64)
 
 
 class StaticScene:

@@ -87,7 +87,7 @@ def test_slippery_zone_slips_far_more_than_the_floor():
 
 
 def parked_scans(name, n=30):
-    env = gym.make(f"slamgym/{name}-v0", lidar_noise_std=0.0)
+    env = gym.make(f"slamgym/{name}-v0", lidar_noise_std=0.0, profile="ideal")
     env.reset(seed=0)
     scans = [env.step(np.zeros(2, np.float32))[0]["lidar"].copy() for _ in range(n)]
     env.close()
@@ -95,6 +95,9 @@ def parked_scans(name, n=30):
 
 
 def test_pedestrians_change_the_scans_of_a_parked_robot():
+    # the ideal profile: on the realistic one mixed pixels at depth edges change every scan
+    # (the rotor's firing angles are not locked to the hall) and the parked robot creeps by
+    # a millimetre on the uneven floor against its velocity servos
     still = parked_scans("Static")
     moving = parked_scans("Dynamic")
     assert np.abs(still - still[0]).max() < 0.005  # the hall alone: nothing changes
@@ -113,7 +116,8 @@ def test_corridor_scan_is_mirror_symmetric():
     extra = get_scenario("SymmetricCorridor").extra
     cy = extra["corridor_center_y"]
     xa, xb = extra["corridor_x_range"]
-    env = gym.make("slamgym/SymmetricCorridor-v0", lidar_noise_std=0.0)
+    # the ideal profile: the realistic floor's unevenness is not mirrored
+    env = gym.make("slamgym/SymmetricCorridor-v0", lidar_noise_std=0.0, profile="ideal")
     env.reset(seed=0)
     place(env, 0.5 * (xa + xb), cy, 0.0)
     for _ in range(3):
@@ -144,7 +148,8 @@ def world_points(env, ranges):
 
 
 def test_distortion_appears_when_turning_not_when_standing():
-    env = gym.make("slamgym/Static-v0", lidar_noise_std=0.0)
+    # the ideal profile: on the realistic uneven floor a parked robot creeps a little
+    env = gym.make("slamgym/Static-v0", lidar_noise_std=0.0, profile="ideal")
     env.reset(seed=0)
     obs, *_ = env.step(np.zeros(2, np.float32))
     obs, *_ = env.step(np.zeros(2, np.float32))
@@ -166,7 +171,8 @@ def test_distortion_appears_when_turning_not_when_standing():
 
 def test_imu_at_rest_reads_gravity_and_configured_noise():
     cfg = ImuConfig()
-    env = gym.make("slamgym/Static-v0", imu=cfg)
+    # the ideal profile: on the realistic uneven floor the robot stands tilted by ~0.3°
+    env = gym.make("slamgym/Static-v0", imu=cfg, profile="ideal")
     env.reset(seed=2)
     imu = np.concatenate([env.step(np.zeros(2, np.float32))[0]["imu"] for _ in range(100)])
     env.close()

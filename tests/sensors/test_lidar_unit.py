@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from slamgym.sensors.lidar_unit import _MIN_COS, _fill_rays, _measure
+from slamgym.sensors.mixed_pixels import echoes
 
 
 def _unit(v):
@@ -46,9 +47,15 @@ def test_measure_is_the_numpy_echo_model(incidence, threshold, resolution):
     offsets = rng.normal(0, 0.01, R).astype(np.float32)
     out = np.empty((R, C), np.float32)
     lo, hi = np.float32(0.9), np.float32(100.0)
+    t_echo, energy = np.empty_like(true), np.empty_like(true)
+    echoes(
+        true, rays, t_static, normals, faces, rho, np.zeros((R, C)), False, 1.5e-3,
+        2 * np.pi / C, 1.0, 0.01, t_echo, energy,
+    )  # fmt: skip
+    np.testing.assert_array_equal(t_echo, true)  # without mixing the echo is the hit
     _measure(
-        true, rays, t_static, normals, faces, rho, noise, offsets, np.float32(0.02), True,
-        incidence, threshold, np.float32(resolution), lo, hi, out,
+        true, t_echo, energy, rays, t_static, normals, faces, noise, offsets, np.float32(0.02),
+        True, incidence, threshold, np.float32(resolution), lo, hi, out,
     )  # fmt: skip
 
     person = np.isfinite(true) & (true < t_static)

@@ -146,7 +146,7 @@ def test_box_triangles_cover_the_box():
 @pytest.mark.parametrize(
     "geom, match",
     [
-        ('<geom name="ball" type="sphere" size="0.5"/>', r"'ball'.*SPHERE.*box, plane and mesh"),
+        ('<geom name="ball" type="sphere" size="0.5"/>', r"'ball'.*SPHERE.*height field and mesh"),
         ('<geom name="post" type="cylinder" size="0.2 1"/>', r"'post'.*CYLINDER"),
         ('<body name="cart"><freejoint/><geom name="crate" type="box" size="1 1 1"/></body>',
          r"'crate'.*body 'cart'.*can move"),
