@@ -190,3 +190,48 @@ def test_a_seed_draws_the_same_unit_and_another_seed_another():
     assert env.unit == a
     env.reset(seed=8)
     assert env.unit != a
+
+
+def _wall_points(env: SlamEnv, seed: int):
+    """Noise-free points of the west wall's face (x = -24 m) seen from 4 m, in the lidar frame
+    (facing it: x is the distance to the wall), with their rings and columns' cosines."""
+    env.reset(seed=seed, options={"start_pose": (-20.0, -5.0, math.pi)})
+    poses = np.repeat(env.sim.base_pose()[None], C.SUBSTEPS + 1, axis=0)
+    ranges = env.lidar.scan(env.data, poses, np.random.default_rng(seed))
+    pts, _, rings = env.lidar_points(ranges)
+    world = pts @ (poses[0] @ env.extrinsics["lidar"])[:3, :3].T
+    world += (poses[0] @ env.extrinsics["lidar"])[:3, 3]
+    on = (np.abs(world[:, 0] + 24.0) < 0.3) & (np.abs(world[:, 1] + 5.0) < 2.5)
+    on &= (world[:, 2] > 0.2) & (world[:, 2] < 5.0)
+    return pts[on], rings[on]
+
+
+def _plane_rms(pts: np.ndarray, values: np.ndarray) -> float:
+    """RMS of ``values`` after a least-squares fit of a + b y + c z (the wall's plane)."""
+    A = np.column_stack([np.ones(len(pts)), pts[:, 1], pts[:, 2]])
+    coef, *_ = np.linalg.lstsq(A, values, rcond=None)
+    return float(np.sqrt(np.mean((values - A @ coef) ** 2)))
+
+
+def test_a_flat_walls_plane_residual_grows_as_the_per_laser_errors_predict():
+    """A laser whose elevation is off by δ and whose range is off by o reports the wall at
+    D cos e / cos(e + δ) + o cos e cos φ instead of D: the plane fitted to all rings is left
+    with the part of those per-ring errors a plane cannot absorb."""
+    lidar = replace(NO_LIDAR, elevation_error_deg=0.1, range_offset_error_m=0.01)
+    env = SlamEnv("Static", lidar_noise_std=0.0, profile=_profile(lidar))
+    pts, rings = _wall_points(env, seed=5)
+    assert len(pts) > 2000
+    el = env.lidar.elevations[rings]
+    delta = np.asarray(env.unit.elevation_error_rad)[rings]
+    off = np.asarray(env.unit.range_offset_m)[rings]
+    r = np.linalg.norm(pts, axis=1)
+    cos_phi = pts[:, 0] / (r * np.cos(el))
+    D = np.median(pts[:, 0])
+    predicted = D * (np.cos(el) / np.cos(el + delta) - 1.0) + off * np.cos(el) * cos_phi
+    measured_rms = _plane_rms(pts, pts[:, 0])
+    assert measured_rms == pytest.approx(_plane_rms(pts, predicted), rel=0.15)
+    assert measured_rms > 0.004  # the errors are visible
+
+    exact = SlamEnv("Static", lidar_noise_std=0.0, profile=_profile(NO_LIDAR))
+    pts0, _ = _wall_points(exact, seed=5)
+    assert _plane_rms(pts0, pts0[:, 0]) < 0.001
