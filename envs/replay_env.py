@@ -102,6 +102,10 @@ class BagReplayEnv(gym.Env):
             "imu": spaces.Box(-np.inf, np.inf, (self._k, 10), np.float32),
             "wheels": spaces.Box(-np.inf, np.inf, (2,), np.float64),
         }
+        # a realistic recording's /scan intensity is the unit's calibrated reflectivity
+        self.has_intensity = meta.get("lidar_intensity") == "calibrated_reflectivity"
+        if self.has_intensity:
+            obs["lidar_intensity"] = spaces.Box(0, 255, (lidar.rings, lidar.columns), np.uint8)
         if self.has_camera:
             cam = config.get("camera") or {"height": 800, "width": 800}
             obs["camera"] = spaces.Box(0, 255, (cam["height"], cam["width"], 3), np.uint8)
@@ -129,6 +133,7 @@ class BagReplayEnv(gym.Env):
         imu = np.zeros((self._k, 10), np.float32)
         imu[:, 6:10] = attitude
         ranges = np.zeros((self.lidar.config.rings, self.lidar.config.columns), np.float32)
+        self._intensity = np.zeros(ranges.shape, np.uint8)
         period = self._period_ns * 1e-9
         imu_time = start.end_ns * 1e-9 - period + period / self._k * np.arange(self._k)
         return self._observe(start, ranges, imu, imu_time, frames=[])
@@ -145,7 +150,7 @@ class BagReplayEnv(gym.Env):
         self._count += 1
         c = self.lidar.config
         try:
-            ranges = M.range_image(s.scan, c.rings, c.columns, c.period)
+            ranges, self._intensity = M.scan_images(s.scan, c.rings, c.columns, c.period)
         except BagError as exc:
             raise BagError(f"{self.bag.path}: the scan ending at {s.end_ns} ns: {exc}") from exc
         frames = [(ns * 1e-9, M.decode_image(msg)) for ns, msg in s.camera]
@@ -155,6 +160,8 @@ class BagReplayEnv(gym.Env):
 
     def _observe(self, s, ranges, imu, imu_time, frames) -> tuple[dict[str, Any], dict]:
         obs = {"lidar": ranges, "imu": imu, "wheels": s.wheels.copy()}
+        if self.has_intensity:
+            obs["lidar_intensity"] = self._intensity
         R = s.gt_pose[:3, :3]
         info = {
             "time": s.end_ns * 1e-9,

@@ -37,8 +37,11 @@ class SensorRig:
         encoder_ticks: int,
         camera_config: CameraConfig | None,
         lidar_threads: int = 1,
+        intensity: bool = False,
     ) -> None:
         self.sim = sim
+        #: observations carry ``lidar_intensity``: the unit's calibrated reflectivity per return
+        self.intensity = intensity
         self.extrinsics = sim.extrinsics
         self.lidar = Vlp16(
             sim.model, sim.data, lidar, self.extrinsics["lidar"], nthreads=lidar_threads
@@ -61,6 +64,8 @@ class SensorRig:
 
     def set_unit(self, realism: Realism, draws: UnitDraws | None) -> None:
         """Make the sensors those of the unit ``draws`` (None: nominal, ideal sensors)."""
+        if self.intensity and (draws is None or not realism.lidar.echo):
+            raise ValueError("a rig reporting lidar_intensity needs a unit with the echo model")
         if draws is None:
             self.lidar.set_unit(None)
             self.imu.set_unit(None)
@@ -119,6 +124,12 @@ class SensorRig:
             "imu": imu.astype(np.float32),
             "wheels": self.encoders.read(d.qpos[self.sim.wheel_qpos]),
         }
+        if self.intensity:
+            unit = self.lidar.unit
+            reflectivity = None if unit is None else unit.reflectivity
+            if reflectivity is None or reflectivity.shape != ranges.shape or not ranges.any():
+                reflectivity = np.zeros(ranges.shape, np.uint8)  # no scan yet
+            obs["lidar_intensity"] = reflectivity
         if self.camera is not None:
             if frames:
                 self._last_frame = frames[-1][1]

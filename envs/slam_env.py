@@ -51,12 +51,17 @@ class SlamEnv(gym.Env):
                                          orientation quaternion wxyz (the IMU's filter).
     ``wheels``   (2,) float64            cumulative left/right encoder angle (rad), quantised.
     ``camera``   (800, 800, 3) uint8     front RGB frame (only with ``camera=True``).
+    ``lidar_``   (16, 1800) uint8        each return's calibrated reflectivity, 0-100 for
+    ``intensity``                        diffuse surfaces (100 ρ cos θ, VLP-16 manual §6.1);
+                                         0 = no return (only when the profile models the
+                                         echo, e.g. the realistic one).
     ===========  ======================  ====================================================
 
     The LiDAR spins while the robot moves: column c is cast from the pose the sensor has at
     ``c * 0.1 / 1800`` s after the step began and is expressed in that instant's sensor frame, so
     a scan taken while turning is distorted as a real one is. ``lidar_points(ranges)`` gives the
-    points with their firing time and ring; ``lidar_intensity(ranges)`` the seed's intensity.
+    points with their firing time and ring; ``lidar_intensity(ranges)`` the seed's synthetic
+    intensity (255 (1 - r / 100 m)), for profiles without the echo model.
 
     **Info**: ``time`` (sim time at the end of the step, s); ``ground_truth`` = ``{"pose":
     (4,4) world<-base_link, "linear_velocity": (3,) m/s, "angular_velocity": (3,) rad/s}`` (both
@@ -86,9 +91,11 @@ class SlamEnv(gym.Env):
     its VLP-16's per-laser origin heights (corrected by the driver, as a real one does) and
     calibration residuals, its tyres' loaded radii and contact positions, its IMU's scale
     factors and misalignment are drawn from the episode's seed (``env.unwrapped.unit``), and
-    the LiDAR's echoes lose strength with incidence and reflectivity (noisier, dropped when
-    weak) and come in 2 mm steps. ``"ideal"`` keeps the nominal robot and the plain Gaussian
-    range noise: the simulation as it was before the realism model, bit for bit.
+    the LiDAR's echoes lose strength with incidence and reflectivity (dropped when weak), mix
+    at depth edges and come in 2 mm steps; the hall's floor is uneven within DIN 18202 (row 3),
+    so the robot rolls and pitches as it drives (``docs/realism.md``). ``"ideal"`` keeps the
+    nominal robot, the flat floor and the plain Gaussian range noise: the simulation as it was
+    before the realism model, bit for bit.
 
     **Reset options**: ``start_pose`` = (x m, y m, yaw rad) starts the robot there instead of on
     ``route[0]`` facing ``route[1]`` (used by ``slamgym/Navigate-v0``).
@@ -132,6 +139,7 @@ class SlamEnv(gym.Env):
             encoder_ticks,
             (camera_config or CameraConfig()) if camera else None,
             lidar_threads,
+            intensity=self.realism.lidar.echo,
         )
         self.route = self.spec_data.route
         self.max_steps = episode_steps(self.spec_data.name, self.laps)
@@ -148,6 +156,8 @@ class SlamEnv(gym.Env):
             "imu": spaces.Box(-np.inf, np.inf, (C.SUBSTEPS, 10), np.float32),
             "wheels": spaces.Box(-np.inf, np.inf, (2,), np.float64),
         }
+        if self.sensors.intensity:
+            obs["lidar_intensity"] = spaces.Box(0, 255, (C.LIDAR_RINGS, C.LIDAR_COLUMNS), np.uint8)
         if camera:
             cc = self.camera.config
             obs["camera"] = spaces.Box(0, 255, (cc.height, cc.width, 3), np.uint8)

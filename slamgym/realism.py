@@ -100,6 +100,12 @@ class LidarRealism:
             )
 
     @property
+    def echo(self) -> bool:
+        """Whether the echo's energy is modelled (from the materials' reflectivity): then
+        scans also report each return's calibrated reflectivity."""
+        return self.dropout or self.mixed_pixels
+
+    @property
     def surface(self) -> bool:
         """Whether the scan needs the hits' normals and materials."""
         return self.incidence_noise or self.dropout or self.mixed_pixels

@@ -326,6 +326,12 @@ def range_image(msg, rings: int, columns: int, period: float) -> np.ndarray:
     range = the ``range`` field if present (exact), else the float32 norm of x, y, z. Cells with
     no point stay 0.0 (no return).
     """
+    return scan_images(msg, rings, columns, period)[0]
+
+
+def scan_images(msg, rings: int, columns: int, period: float):
+    """:func:`range_image` and the ``intensity`` field in the same cells as uint8 (the
+    calibrated reflectivity a realistic recording carries; 0 where no point)."""
     cloud = cloud_array(msg)
     missing = [f for f in ("x", "y", "z", "ring", "time") if f not in (cloud.dtype.names or ())]
     if missing:
@@ -353,7 +359,10 @@ def range_image(msg, rings: int, columns: int, period: float) -> np.ndarray:
     col = col_f.astype(np.int64)
     out = np.zeros((rings, columns), np.float32)
     out[ring, col] = r
-    return out
+    intensity = np.zeros((rings, columns), np.uint8)
+    if "intensity" in cloud.dtype.names:
+        intensity[ring, col] = np.clip(np.rint(cloud["intensity"]), 0, 255)
+    return out, intensity
 
 
 # --- camera --------------------------------------------------------------------------------

@@ -180,13 +180,15 @@ class BagRecorder:
         for t, image in info.get("camera_frames", ()):
             ns = M.to_ns(t)
             self._write(M.CAMERA, ns, M.compressed_image(ns, image))
-        self._write(M.SCAN, end, self._cloud(start, obs["lidar"]))
+        self._write(M.SCAN, end, self._cloud(start, obs["lidar"], obs.get("lidar_intensity")))
         self._states(obs, info, end)
         self.steps += 1
 
-    def _cloud(self, ns: int, ranges: np.ndarray):
+    def _cloud(self, ns: int, ranges: np.ndarray, reflectivity: np.ndarray | None = None):
         """/scan: the points of ``env.lidar_points(ranges)`` (tested equal), built in a reused
-        per-cell buffer whose ring and time columns never change (this runs 10 times a second)."""
+        per-cell buffer whose ring and time columns never change (this runs 10 times a second).
+        ``intensity``: the observation's calibrated ``reflectivity`` when it has one, else the
+        seed's synthetic ``env.lidar_intensity(ranges)``."""
         r = ranges.ravel()
         cells = self._cells
         for axis, direction in zip("xyz", self._directions):
@@ -195,7 +197,10 @@ class BagRecorder:
                 self._product += self._z_offsets
             cells[axis] = self._product
         cells["range"] = r
-        cells["intensity"] = self.env.lidar_intensity(ranges).ravel()
+        if reflectivity is not None:
+            cells["intensity"] = reflectivity.ravel()
+        else:
+            cells["intensity"] = self.env.lidar_intensity(ranges).ravel()
         idx = np.flatnonzero(r)
         # gather whole 28-byte records as rows of uint32 (np.take on a structured dtype is ~20x
         # slower); the bytes are the same
@@ -274,6 +279,12 @@ class BagRecorder:
             "profile": env.realism.name if hasattr(env, "realism") else None,
             "realism": env.realism.as_dict() if hasattr(env, "realism") else None,
             "unit": env.unit.as_dict() if getattr(env, "unit", None) is not None else None,
+            # what /scan's intensity is: the unit's "calibrated_reflectivity" or "synthetic"
+            "lidar_intensity": (
+                "calibrated_reflectivity"
+                if getattr(getattr(env, "sensors", None), "intensity", False)
+                else "synthetic"
+            ),
             "lidar_driver_offsets_m": (
                 None if self._driver_offsets is None else self._driver_offsets.tolist()
             ),

@@ -33,9 +33,11 @@ class LidarUnit:
     ``origin_heights`` (m, true height of each laser's origin along the sensor's z),
     ``driver_offsets`` (m, the heights the driver adds to its points), ``range_offsets`` (m,
     true minus reported range bias), ``face_reflectivity`` (the static scene's triangles'
-    diffuse reflectivity, 0-1, needed for dropout), ``person_reflectivity`` for the moving
-    geoms, ``noise_std`` (m) the range noise at
-    normal incidence, ``min_range`` / ``max_range`` (m).
+    diffuse reflectivity, 0-1, needed for dropout and mixed pixels), ``person_reflectivity``
+    for the moving geoms, ``noise_std`` (m) the range noise at normal incidence,
+    ``min_range`` / ``max_range`` (m). With the echo modelled
+    (:attr:`~slamgym.realism.LidarRealism.echo`) each :meth:`measure` also leaves the echoes'
+    calibrated reflectivity in ``reflectivity``.
     """
 
     def __init__(
@@ -63,7 +65,7 @@ class LidarUnit:
         self._heights = np.asarray(origin_heights, dtype=np.float64)
         self._range_offsets = np.asarray(range_offsets, dtype=np.float32)[:, None]
         self.needs_surface = realism.surface
-        if (realism.dropout or realism.mixed_pixels) and face_reflectivity is None:
+        if realism.echo and face_reflectivity is None:
             raise ValueError("dropout and mixed pixels need the static scene's face_reflectivity")
         self._face_rho = (
             None
@@ -84,6 +86,8 @@ class LidarUnit:
         self._no_energy = np.zeros((1, 1), dtype=np.float32)
         self._uniform = np.zeros((1, 1))
         self._half_width = 0.5e-3 * realism.beam_divergence_mrad
+        #: the last scan's calibrated reflectivity (R, C) uint8, when the echo is modelled
+        self.reflectivity: np.ndarray | None = None
 
     def fill_rays(self, origins, u, w, out: np.ndarray) -> None:
         """World rays (R, C, 6) float32 of every laser at every column's pose: ``origins``,
@@ -133,7 +137,19 @@ class LidarUnit:
             self._threshold if lid.dropout else 0.0, np.float32(lid.range_resolution_m),
             *self._limits, out,
         )  # fmt: skip
+        self.reflectivity = None
+        if energy is not self._no_energy:
+            self.reflectivity = calibrated_reflectivity(out, t_echo, energy)
         return out
+
+
+def calibrated_reflectivity(ranges, t_echo, energy) -> np.ndarray:
+    """(R, C) uint8: the VLP-16's calibrated reflectivity of each reported echo, "0 to 100 for
+    reflectivities from 0 % to 100 %" of diffuse reflectors (manual §6.1): the echo energy
+    times r² (the range compensation), i.e. 100 ρ cos θ for one surface; 0 where no return."""
+    with np.errstate(invalid="ignore", over="ignore"):  # no echo: inf range x 0 energy
+        value = np.rint(100.0 * energy * np.square(t_echo, dtype=np.float32))
+    return np.where(ranges > 0, np.clip(value, 0, 255), 0).astype(np.uint8)
 
 
 @njit(cache=True, nogil=True)
@@ -200,7 +216,7 @@ def build_lidar_unit(lidar, model, realism: LidarRealism, draws) -> LidarUnit:
     else:
         heights = np.zeros(n)
     faces = None
-    if realism.dropout or realism.mixed_pixels:
+    if realism.echo:
         geoms = np.asarray(lidar.static.face_geom)
         seen, index = np.unique(geoms, return_inverse=True)
         rho = np.array([material_reflectivity(model, int(g)) for g in seen])

@@ -235,3 +235,34 @@ def test_a_flat_walls_plane_residual_grows_as_the_per_laser_errors_predict():
     exact = SlamEnv("Static", lidar_noise_std=0.0, profile=_profile(NO_LIDAR))
     pts0, _ = _wall_points(exact, seed=5)
     assert _plane_rms(pts0, pts0[:, 0]) < 0.001
+
+
+def test_intensity_is_the_calibrated_reflectivity_of_the_wall_at_its_incidence():
+    """The west wall (white paint, ρ 0.80) seen from 4 m: each return reports 100 ρ cos θ."""
+    from slamgym.sensors.reflectivity import material_reflectivity
+
+    lidar = replace(LidarRealism(), dropout=True)  # the echo model, without mixed pixels
+    env = SlamEnv("Static", lidar_noise_std=0.0, profile=_profile(lidar))
+    env.reset(seed=5, options={"start_pose": (-20.0, -5.0, math.pi)})
+    obs = env.step(np.zeros(2, np.float32))[0]
+    ranges, intensity = obs["lidar"], obs["lidar_intensity"]
+    pts, _, _ = env.lidar_points(ranges)
+    hit = ranges > 0
+    wall = mujoco_geom(env, "wall_west_0")
+    rho = material_reflectivity(env.model, wall)
+    T = env.sim.base_pose() @ env.extrinsics["lidar"]
+    world = pts @ T[:3, :3].T + T[:3, 3]
+    on = (np.abs(world[:, 0] + 24.0) < 0.05) & (np.abs(world[:, 1] + 5.0) < 2.0)
+    on &= (world[:, 2] > 0.3) & (world[:, 2] < 4.0)
+    direction = (world - T[:3, 3]) / np.linalg.norm(world - T[:3, 3], axis=1, keepdims=True)
+    expected = np.rint(100 * rho * np.abs(direction[:, 0]))
+    got = intensity[hit][on].astype(float)
+    assert on.sum() > 1000 and rho == pytest.approx(0.8)
+    assert np.mean(np.abs(got - expected[on]) <= 1) > 0.98
+    assert (intensity[~hit] == 0).all()
+
+
+def mujoco_geom(env, name: str) -> int:
+    import mujoco
+
+    return mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_GEOM, name)

@@ -70,7 +70,9 @@ def test_scores_every_frontend_at_episode_end_and_never_leaks_ground_truth():
     # an estimate that never moves cannot be aligned: a named error, not a number
     assert np.isnan(slam["parked"]["ate_m"]) and "Error" in slam["parked"]["error"]
     keys = set().union(*(k for k, _ in spy.calls))
-    assert keys == {"lidar", "imu", "wheels"}  # observations only: no ground truth, no info
+    # observations only (the realistic profile adds the calibrated reflectivity): no ground
+    # truth, no info
+    assert keys == {"lidar", "imu", "wheels", "lidar_intensity"}
     assert [t for _, t in spy.calls] == list(gt.stamps)
     env.close()
 

@@ -40,6 +40,8 @@ def test_topics_types_and_counts(recorded):
     meta = json.loads((path / "slamgym.json").read_text())
     assert meta["scenario"] == "Ramp30" and meta["seed"] == 3 and meta["steps"] == steps
     assert meta["config"]["encoder_ticks_per_rev"] == 4096
+    assert meta["profile"] == "realistic" and meta["lidar_intensity"] == "calibrated_reflectivity"
+    assert meta["realism"]["floor"]["din18202_row"] == 3
     assert meta["slamgym_version"]
 
 
@@ -60,7 +62,9 @@ def test_scan_stamps_and_points_are_the_envs(recorded):
         np.testing.assert_array_equal(cloud["ring"], rings)
         np.testing.assert_array_equal(cloud["time"], times.astype(np.float32))
         np.testing.assert_array_equal(cloud["range"], obs["lidar"][hit])
-        np.testing.assert_array_equal(cloud["intensity"], env.lidar_intensity(obs["lidar"])[hit])
+        # a realistic recording: the unit's calibrated reflectivity of each return
+        np.testing.assert_array_equal(cloud["intensity"], obs["lidar_intensity"][hit])
+        assert cloud["intensity"].max() > 20
 
 
 def test_imu_clock_encoders_truth_are_the_envs(recorded):

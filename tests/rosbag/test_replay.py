@@ -34,7 +34,8 @@ def test_replay_streams_the_online_observations(recorded):
     path, log, _, env, _ = recorded
     replay = BagReplayEnv(path)
     _same_spec(FrontendSpec.from_env(env), FrontendSpec.from_env(replay))
-    assert set(replay.observation_space.spaces) == {"lidar", "imu", "wheels"}
+    keys = {"lidar", "imu", "wheels", "lidar_intensity"}  # a realistic recording
+    assert set(replay.observation_space.spaces) == keys
     steps = [replay.reset()]
     done = False
     while not done:
@@ -44,7 +45,7 @@ def test_replay_streams_the_online_observations(recorded):
     assert len(steps) == len(log)
     for (obs, info), (want, want_info) in zip(steps, log):
         assert replay.observation_space.contains(obs)
-        for key in ("lidar", "imu", "wheels"):
+        for key in keys:
             assert obs[key].dtype == want[key].dtype
             np.testing.assert_array_equal(obs[key], want[key])  # bit for bit
         assert abs(info["time"] - want_info["time"]) < 1e-9
