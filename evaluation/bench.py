@@ -12,6 +12,7 @@ import json
 import math
 import os
 import platform
+import re
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
@@ -63,15 +64,14 @@ def run_scenario(
     slot: int,
     profile: str = "realistic",
 ):
-    """One simulation of ``scenario`` (realism ``profile``) feeding every front-end; picklable
-    results."""
+    """One simulation of ``scenario`` (realism ``profile``) feeding every front-end (names, made
+    here); picklable results."""
     from slamgym.agents.episode import run_route_episode
     from slamgym.envs.scenarios import get_scenario
-    from slamgym.evaluation.frontends import make_frontend
     from slamgym.evaluation.wrappers import SlamEvaluation
 
-    def evaluate(env):
-        return SlamEvaluation(env, {n: make_frontend(n) for n in frontends}, delta_m=DELTAS[0])
+    def evaluate(env):  # the names are resolved here, in the worker (plug-ins included)
+        return SlamEvaluation(env, frontends, delta_m=DELTAS[0])
 
     name = get_scenario(scenario).name
     wall = time.perf_counter()
@@ -159,7 +159,8 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
         folder.mkdir(parents=True, exist_ok=True)
         write_tum(Trajectory(*res["ground_truth"]), folder / "ground_truth.tum")
         for name, (stamps, poses) in res["estimates"].items():
-            write_tum(Trajectory(stamps, poses), folder / f"{name}.tum")
+            stem = re.sub(r"[^\w.-]", "_", name)  # "package.module:factory" too
+            write_tum(Trajectory(stamps, poses), folder / f"{stem}.tum")
     resolved = {
         "bench": asdict(config),
         "deltas_m": DELTAS,

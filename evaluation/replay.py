@@ -20,11 +20,10 @@ def replay(bag: str | os.PathLike, frontends: tuple[str, ...], progress: bool = 
     from tqdm import tqdm
 
     from slamgym.envs.replay_env import BagReplayEnv
-    from slamgym.evaluation.frontends import make_frontend
-    from slamgym.evaluation.wrappers import SlamEvaluation
+    from slamgym.evaluation.wrappers import SlamEvaluation, make_frontends
 
     base = BagReplayEnv(bag)
-    fes = {name: make_frontend(name) for name in frontends}
+    fes = make_frontends(frontends)  # names, plug-ins included
     env = SlamEvaluation(base, fes, delta_m=DELTAS[0])
     seed = base.bag.metadata.get("seed")
     wall = time.perf_counter()

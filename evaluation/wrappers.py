@@ -8,6 +8,10 @@ Example::
     env = SlamEvaluation(gym.make("slamgym/Static-v0", laps=0.2),
                          frontends={"wheel": make_frontend("wheel")}, delta_m=10.0)
     # ... run an episode; at its end: info["slam"]["wheel"]["ate_m"], ["rte_pct"], ...
+    env = SlamEvaluation(env, ["wheel", "examples.my_frontend:make"])  # or by name
+
+A name is what :func:`~slamgym.evaluation.frontends.make_frontend` takes: a registered name, an
+entry point of ``slamgym.frontends`` or ``package.module:factory``.
 
 Front-ends see ``obs`` and the sim time only, never ``info``: ground truth stays with the
 wrapper, which records it beside each estimate and hands both to
@@ -17,6 +21,7 @@ wrapper, which records it beside each estimate and hands both to
 from __future__ import annotations
 
 import time
+from collections.abc import Iterable, Mapping
 
 import gymnasium as gym
 import numpy as np
@@ -50,20 +55,39 @@ def judge_closures(stamps, gt_poses, closures) -> list[bool]:
     return verdicts
 
 
+def make_frontends(frontends: Mapping | Iterable[str] | str) -> dict:
+    """``{name: Frontend}`` from ``{name: Frontend or name}``, names, or one name; names are
+    made here (by the registry, an entry point or ``package.module:factory``)."""
+    from slamgym.evaluation.frontends import make_frontend
+
+    if isinstance(frontends, str):
+        frontends = [frontends]
+    if not isinstance(frontends, Mapping):
+        names = list(frontends)
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(f"front-end(s) {', '.join(map(repr, twice))} named twice")
+        frontends = {n: n for n in names}
+    return {n: make_frontend(fe) if isinstance(fe, str) else fe for n, fe in frontends.items()}
+
+
 class SlamEvaluation(gym.Wrapper):
-    """Attach front-ends ``{name: frontend}``; at episode end ``info["slam"][name]`` holds
+    """Attach front-ends ``{name: frontend}`` (or names, see :func:`make_frontends`); at episode
+    end ``info["slam"][name]`` holds
     ``ate_m, rte_pct, rre_deg_per_m, coverage, distance_m, n_poses`` (Δ = ``delta_m``) and
     ``seconds_per_scan`` (the front-end's mean update time); for front-ends with a
     ``loop_closures()`` method, ``loop_closures`` (accepted) and ``false_closures`` (judged
     against ground truth by :func:`judge_closures`), else None."""
 
-    def __init__(self, env: gym.Env, frontends: dict, delta_m: float = 10.0) -> None:
+    def __init__(
+        self, env: gym.Env, frontends: Mapping | Iterable[str] | str, delta_m: float = 10.0
+    ) -> None:
         super().__init__(env)
-        if not frontends:
-            raise ValueError("SlamEvaluation needs at least one front-end, got none")
         if not (np.isfinite(delta_m) and delta_m > 0):
             raise ValueError(f"delta_m = {delta_m!r}; expected a positive distance in metres")
-        self.frontends = dict(frontends)
+        self.frontends = make_frontends(frontends)
+        if not self.frontends:
+            raise ValueError("SlamEvaluation needs at least one front-end, got none")
         self.delta_m = float(delta_m)
         self._stamps: list[float] = []
         self._gt: list[np.ndarray] = []

@@ -162,8 +162,8 @@ def frontend_factory(
             "not a 'package.module:factory' path"
         )
     raise UnknownFrontendError(
-        f"unknown front-end {name!r}; valid names: {', '.join(known)}, or a "
-        "'package.module:factory' path"
+        f"unknown front-end {name!r}; valid names: {', '.join(known)} (the registry and the "
+        f"entry points of {ENTRY_POINT_GROUP!r}), or a 'package.module:factory' path"
     )
 
 

@@ -16,6 +16,9 @@ from slamgym.cli.args import frontend_list
         (["drive", "Static", "--laps", "-1"], "-1"),
         (["drive", "Static", "--laps", "two"], "two"),
         (["bench", "--frontends", "wheel,teleport"], "teleport"),
+        (["bench", "--frontends", "wheel,no_such_module:make"], "'no_such_module:make'"),
+        (["replay", "bag", "--frontends", "slamgym.frontend:nothing"], "has no attribute"),
+        (["evaluate-policy", "--frontend", "teleport"], "teleport"),
         (["bench-sim", "--scenarios", "static,moon"], "moon"),
     ],
 )

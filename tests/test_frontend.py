@@ -68,7 +68,11 @@ def test_package_module_factory(plugin):
 @pytest.mark.parametrize(
     "name, message",
     [
-        ("teleport", r"unknown front-end 'teleport'; valid names: kiss-icp, .*, wheel, or a"),
+        (
+            "teleport",
+            r"unknown front-end 'teleport'; valid names: kiss-icp, .*, wheel \(the registry and "
+            r"the entry points of 'slamgym.frontends'\), or a 'package.module:factory' path",
+        ),
         ("no_such_module:make", "no module named 'no_such_module'"),
         ("slamgym.frontend:no_such_factory", "has no attribute 'no_such_factory'"),
     ],

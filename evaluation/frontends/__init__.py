@@ -1,9 +1,11 @@
 """Front-end registry: name -> factory of a :class:`~slamgym.frontend.Frontend`.
 
 Factories import their module lazily, so a front-end with heavy or optional dependencies costs
-nothing until it is made. Add one in-process with ``FRONTENDS["name"] = factory``, or for every
-process with an entry point of the group ``slamgym.frontends`` (see :mod:`slamgym.frontend`);
-the ``make_*`` factories below are the built-in names' entry points (pyproject).
+nothing until it is made. Add one in-process with ``FRONTENDS["name"] = factory`` (seen by this
+process only), or for every process, the bench's workers and Ray tasks included, with an entry
+point of the group ``slamgym.frontends`` or a ``"package.module:factory"`` name (see
+:mod:`slamgym.frontend`, docs/frontends.md); the ``make_*`` factories below are the built-in
+names' entry points (pyproject).
 """
 
 from __future__ import annotations

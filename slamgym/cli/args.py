@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -24,21 +25,46 @@ def scenario_list(text: str) -> list[str]:
         raise argparse.ArgumentTypeError(str(exc)) from exc
 
 
+def frontend_name(text: str) -> str:
+    """One front-end name, checked by resolving it as the bench's workers will: a registered
+    name (the registry or an entry point of ``slamgym.frontends``) or ``package.module:factory``.
+    """
+    from slamgym.evaluation.frontends import FRONTENDS
+    from slamgym.frontend import frontend_factory
+
+    name = text.strip()
+    if ":" in name:
+        _working_directory_importable()
+    try:
+        frontend_factory(name, FRONTENDS)
+    except ValueError as exc:  # UnknownFrontendError: says what is valid
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    except Exception as exc:  # the module is there but importing it failed
+        raise argparse.ArgumentTypeError(
+            f"front-end {name!r} could not be loaded: {type(exc).__name__}: {exc}"
+        ) from None
+    return name
+
+
+def _working_directory_importable() -> None:
+    # `python -m` puts the working directory on sys.path, the `slamgym` script does not; a
+    # "module:factory" next to the user must import here, and in the workers that inherit it.
+    cwd = os.getcwd()
+    if "" not in sys.path and cwd not in sys.path:
+        sys.path.insert(0, cwd)
+
+
 def frontend_list(text: str) -> list[str]:
     from slamgym.evaluation.frontends import BENCHMARK_FRONTENDS, FRONTENDS
 
     if text.lower() == "default":
-        names = list(BENCHMARK_FRONTENDS)
-    elif text.lower() == "all":
-        names = list(FRONTENDS)
-    else:
-        names = [t.strip() for t in text.split(",")]
-    unknown = [n for n in names if n not in FRONTENDS]
-    if unknown or not names:
-        raise argparse.ArgumentTypeError(
-            f"unknown front-end(s) {unknown}; expected 'default', 'all' or a comma-separated "
-            f"list of {list(FRONTENDS)}"
-        )
+        return list(BENCHMARK_FRONTENDS)
+    if text.lower() == "all":
+        return list(FRONTENDS)
+    names = [frontend_name(t) for t in text.split(",")]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise argparse.ArgumentTypeError(f"front-end(s) {', '.join(twice)} named twice in {text!r}")
     return names
 
 
@@ -97,7 +123,9 @@ def add_frontends(p: argparse.ArgumentParser) -> None:
         default="default",
         help="comma-separated names, 'default' (the seven benchmark systems: wheel, kiss-icp, "
         "lidar, lidar-inertial, vineslam, kiss-slam, slamgym-pgo) or 'all' (also the "
-        "vineslam-<prior> variants)",
+        "vineslam-<prior> variants); a name may be an installed entry point of the group "
+        "'slamgym.frontends' or 'package.module:factory' (importable from here, e.g. "
+        "examples.my_frontend:make)",
     )
 
 
@@ -120,7 +148,12 @@ def add_navigation_env(p: argparse.ArgumentParser) -> None:
         default="ground_truth",
         help="where the goal's relative position comes from (ground_truth)",
     )
-    p.add_argument("--frontend", default="wheel", help="front-end for --pose-source slam (wheel)")
+    p.add_argument(
+        "--frontend",
+        type=frontend_name,
+        default="wheel",
+        help="front-end for --pose-source slam: a name as --frontends takes (wheel)",
+    )
     p.add_argument("--seed", type=int, default=0, help="seed (0)")
 
 
