@@ -2,19 +2,21 @@
 
 Each (scenario, seed) is one simulation (scripted teleop for ``laps`` laps) feeding all
 front-ends through :class:`~slamgym.evaluation.wrappers.SlamEvaluation`; the simulations run in
-parallel worker processes, or as Ray tasks (``ray``, see ``slamgym.evaluation.ray_runner``).
+parallel worker processes, or as Ray tasks (``ray``, see ``slamgym.evaluation.ray_runner``),
+each front-end made there from its name (``bench_grid``). Each run is saved as it finishes and
+the tables are written from the saved runs, so a bench can be resumed (``bench_runs``).
 Results are scored at Δ = 10 m (Table 4.1, SLAM) and Δ = 1 m (Table 4.2, odometry).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
 import platform
 import re
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -63,9 +65,11 @@ def run_scenario(
     seed: int,
     slot: int,
     profile: str = "realistic",
+    on_step=None,
 ):
     """One simulation of ``scenario`` (realism ``profile``) feeding every front-end (names, made
-    here); picklable results."""
+    here); picklable results. ``on_step(obs, info)`` sees every step; without it a tqdm bar at
+    ``slot`` shows the run's progress."""
     from slamgym.agents.episode import run_route_episode
     from slamgym.envs.scenarios import get_scenario
     from slamgym.evaluation.wrappers import SlamEvaluation
@@ -76,8 +80,8 @@ def run_scenario(
     name = get_scenario(scenario).name
     wall = time.perf_counter()
     ep = run_route_episode(
-        name, laps, seed, env_kwargs={"profile": profile}, wrap=evaluate, progress=True,
-        desc=f"{name:<18}", position=slot,
+        name, laps, seed, env_kwargs={"profile": profile}, wrap=evaluate, on_step=on_step,
+        progress=on_step is None, desc=f"{name:<18}", position=slot,
     )  # fmt: skip
     result = episode_result(ep.env, name, seed, ep.env.frontends, ep.info, wall)
     result["laps_completed"] = ep.laps_completed
@@ -110,41 +114,64 @@ def episode_result(env, scenario: str, seed: int, frontends: dict, info: dict, w
     }
 
 
-def run_bench(config: BenchConfig) -> list[dict]:
-    """Run the grid, write every output file, return the per-scenario results."""
+def run_bench(config: BenchConfig, resume: bool = False, progress: bool = True) -> list[dict]:
+    """Run the grid, saving each run as it finishes, then write the tables from all the saved
+    runs; return them in the grid's order (as ``run_scenario`` returns them, the trajectories
+    read back from their TUM files).
+
+    ``resume``: keep the runs already saved in ``config.out`` (their settings must be this
+    config's, else :class:`~slamgym.evaluation.bench_runs.ResumeError`) and run only the rest;
+    without it the bench starts over. Ctrl-C stops the workers and raises KeyboardInterrupt.
+    """
+    from slamgym.envs.scenarios import get_scenario
+    from slamgym.evaluation import bench_runs
+    from slamgym.evaluation.bench_grid import GridProgress, run_grid
+
     out = Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
     grid = [(s, seed) for s in config.scenarios for seed in config.seed_list]
+    if resume:
+        finished = bench_runs.finished_runs(out, config, grid)
+        bench_runs.remove_temp_files(out)
+    else:
+        bench_runs.clear_runs(out)
+        finished = {}
+    todo = [run for run in grid if run not in finished]
     jobs = [
         (s, config.frontends, config.laps, seed, i, config.profile)
-        for i, (s, seed) in enumerate(grid)
+        for i, (s, seed) in enumerate(todo)
     ]
+    expected = [get_scenario(s).table_duration_s * config.laps / 2.0 for s, _ in todo]
     workers = max(1, min(config.workers, len(jobs)))
     start = time.perf_counter()
-    if config.ray is not None:
-        from slamgym.evaluation.ray_runner import run_on_ray
-
-        results = run_on_ray(run_scenario, jobs, None if config.ray == "local" else config.ray)
-    elif workers == 1:
-        results = [run_scenario(*job) for job in jobs]
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(run_scenario, *zip(*jobs)))
-    wall = time.perf_counter() - start
-    write_outputs(out, config, results, wall)
+    bar = GridProgress(expected, len(finished), len(grid), enabled=progress)
+    try:
+        with contextlib.closing(run_grid(jobs, workers, bar, config.ray)) as runs:
+            for _, result in runs:
+                bench_runs.save_run(out, config, result)
+    finally:
+        bar.close()
+    results = [bench_runs.load_run(out, bench_runs.run_path(out, s, seed)) for s, seed in grid]
+    write_tables(out, config, results, time.perf_counter() - start)
     return results
 
 
 # --- outputs --------------------------------------------------------------------------------
 def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
+    from slamgym.evaluation.bench_runs import atomic_write_text
+
+    atomic_write_text(path, text)
 
 
 def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: float) -> None:
-    from slamgym.trajectory import Trajectory, write_tum
+    """Every output file: each run's TUM files and plot, then the tables over all runs."""
+    for res in results:
+        write_run_files(out, config, res)
+    write_tables(out, config, results, wall)
 
+
+def write_tables(out: Path, config: BenchConfig, results: list[dict], wall: float) -> None:
+    """results.json/.csv/.md, config.json and the error plot over all ``results``."""
     records = [
         {k: _plain(r.get(k)) for k in RECORD_FIELDS} for res in results for r in res["records"]
     ]
@@ -154,13 +181,6 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
     ]
     _atomic_write(out / "results.csv", "\n".join(csv) + "\n")
     _atomic_write(out / "results.md", markdown_tables(records, config) + "\n")
-    for res in results:
-        folder = _folder(out, config, res)
-        folder.mkdir(parents=True, exist_ok=True)
-        write_tum(Trajectory(*res["ground_truth"]), folder / "ground_truth.tum")
-        for name, (stamps, poses) in res["estimates"].items():
-            stem = re.sub(r"[^\w.-]", "_", name)  # "package.module:factory" too
-            write_tum(Trajectory(stamps, poses), folder / f"{stem}.tum")
     resolved = {
         "bench": asdict(config),
         "deltas_m": DELTAS,
@@ -179,11 +199,36 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
         "machine": {"cpus": os.cpu_count(), "platform": platform.platform()},
     }
     _atomic_write(out / "config.json", json.dumps(resolved, indent=2, default=_plain))
-    from slamgym.evaluation.plots import plot_error_vs_distance, plot_trajectories
+    from slamgym.evaluation.plots import plot_error_vs_distance
 
-    for res in results:
-        plot_trajectories(res, _folder(out, config, res) / "trajectories.png")
-    plot_error_vs_distance(results, out / "error_vs_distance.png")
+    _atomic_plot(plot_error_vs_distance, results, out / "error_vs_distance.png")
+
+
+def write_run_files(out: Path, config: BenchConfig, res: dict) -> dict:
+    """One run's TUM files and top-view plot; ``{"ground_truth": path, "estimates": {name:
+    path}}``. A front-end's file is named after it, ':' and the like replaced by '_'."""
+    from slamgym.evaluation.plots import plot_trajectories
+    from slamgym.trajectory import Trajectory, write_tum
+
+    folder = _folder(out, config, res)
+    folder.mkdir(parents=True, exist_ok=True)
+    files = {"ground_truth": folder / "ground_truth.tum", "estimates": {}}
+    write_tum(Trajectory(*res["ground_truth"]), files["ground_truth"])
+    for name, (stamps, poses) in res["estimates"].items():
+        path = files["estimates"][name] = folder / (re.sub(r"[^\w.-]", "_", name) + ".tum")
+        write_tum(Trajectory(stamps, poses), path)
+    _atomic_plot(plot_trajectories, res, folder / "trajectories.png")
+    return files
+
+
+def _atomic_plot(plot, data, path: Path) -> None:
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")  # matplotlib: .png
+    try:
+        plot(data, tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def _folder(out: Path, config: BenchConfig, res: dict) -> Path:

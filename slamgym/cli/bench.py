@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
+import sys
 import time
 from pathlib import Path
 
@@ -24,7 +26,9 @@ def add_parser(sub) -> None:
         description="Drive every scenario with the scripted teleop, feed every front-end from "
         "the same simulation, score ATE / RTE / RRE like the seed's evaluation tool (evo) at "
         "Δ = 10 m (Table 4.1) and Δ = 1 m (Table 4.2), and write results.json/.csv/.md, TUM "
-        "trajectories, the resolved configuration and PNG plots to --out.",
+        "trajectories, the resolved configuration and PNG plots to --out. Each (scenario, "
+        "seed) run is saved to --out/runs/ the moment it finishes; an interrupted or killed "
+        "bench continues with --resume.",
     )
     add_scenarios(p)
     add_frontends(p)
@@ -34,7 +38,16 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--workers", type=int, default=os.cpu_count() or 1, help="parallel scenarios (all cores)"
     )
-    p.add_argument("--force", action="store_true", help="overwrite results already in --out")
+    again = p.add_mutually_exclusive_group()
+    again.add_argument(
+        "--force", action="store_true", help="overwrite results and runs already in --out"
+    )
+    again.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the runs already finished in --out/runs/ (run with the same --frontends, "
+        "--laps and --profile), run the rest, and write the tables from all of them",
+    )
     p.add_argument(
         "--seeds",
         type=seed_list,
@@ -52,11 +65,21 @@ def add_parser(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from slamgym.evaluation import bench_runs
     from slamgym.evaluation.bench import BenchConfig, format_tables, run_bench
 
     out = Path(args.out)
-    if would_overwrite(out / "results.json", args.force):
-        return 1
+    if not args.resume:
+        if would_overwrite(out / "results.json", args.force):
+            return 1
+        saved = bench_runs.saved_runs(out)
+        if saved and not args.force:
+            print(
+                f"{out / bench_runs.RUNS} holds {len(saved)} finished run(s) of an earlier "
+                "bench; pass --resume to continue it, or --force to start over",
+                file=sys.stderr,
+            )
+            return 1
     config = BenchConfig(
         scenarios=tuple(args.scenarios),
         frontends=tuple(args.frontends),
@@ -68,14 +91,36 @@ def run(args: argparse.Namespace) -> int:
         ray=args.ray,
         profile=args.profile,
     )
+    grid = [(s, seed) for s in config.scenarios for seed in config.seed_list]
     start = time.perf_counter()
-    results = run_bench(config)
+    previous = signal.signal(signal.SIGTERM, _interrupt)  # `kill` stops as Ctrl-C does
+    try:
+        reused = len(bench_runs.finished_runs(out, config, grid)) if args.resume else 0
+        results = run_bench(config, resume=args.resume)
+    except bench_runs.ResumeError as exc:
+        print(f"slamgym bench: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        done = sum(bench_runs.run_path(out, s, seed).exists() for s, seed in grid)
+        print(
+            f"\ninterrupted: {done} of {len(grid)} runs finished, saved in "
+            f"{out / bench_runs.RUNS}/; resume with:\n  {bench_runs.resume_command(config)}",
+            file=sys.stderr,
+        )
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     wall = time.perf_counter() - start
     records = [r for res in results for r in res["records"]]
     print("\n" + format_tables(records))
     sim = sum(res["sim_seconds"] for res in results)
     print(
-        f"\n{sim:.0f} s simulated in {wall:.0f} s wall with {config.workers} worker(s); "
-        f"results in {out}/"
+        f"\n{sim:.0f} s simulated in {wall:.0f} s wall with {config.workers} worker(s)"
+        + (f" ({reused} of the {len(grid)} runs reused)" if reused else "")
+        + f"; results in {out}/"
     )
     return 0
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
