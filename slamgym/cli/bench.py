@@ -101,13 +101,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"slamgym bench: error: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        done = sum(bench_runs.run_path(out, s, seed).exists() for s, seed in grid)
-        print(
-            f"\ninterrupted: {done} of {len(grid)} runs finished, saved in "
-            f"{out / bench_runs.RUNS}/; resume with:\n  {bench_runs.resume_command(config)}",
-            file=sys.stderr,
-        )
+        print(f"\ninterrupted: {_resume_hint(config, grid)}", file=sys.stderr)
         return 130
+    except Exception:  # a run failed: its traceback follows; the finished runs are kept
+        print(f"\nslamgym bench failed: {_resume_hint(config, grid)}", file=sys.stderr)
+        raise
     finally:
         signal.signal(signal.SIGTERM, previous)
     wall = time.perf_counter() - start
@@ -120,6 +118,17 @@ def run(args: argparse.Namespace) -> int:
         + f"; results in {out}/"
     )
     return 0
+
+
+def _resume_hint(config, grid) -> str:
+    from slamgym.evaluation import bench_runs
+
+    runs = Path(config.out) / bench_runs.RUNS
+    done = sum(bench_runs.run_path(config.out, s, seed).exists() for s, seed in grid)
+    return (
+        f"{done} of {len(grid)} runs finished, saved in {runs}/; resume with:\n"
+        f"  {bench_runs.resume_command(config)}"
+    )
 
 
 def _interrupt(signum, frame):
