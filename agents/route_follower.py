@@ -1,9 +1,13 @@
 """RouteFollower: the scripted driver that stands for the seed's joystick operator.
 
 It drives the scenario's route lap after lap with pure pursuit on the ground-truth pose (the
-operator could see the robot), at the scenario's cruise speed, slowing in turns, with the
-acceleration limits of a joystick driver (1 m/s², 2 rad/s²). On the slippery zone's oily floor
-that is more than the tyres can transmit, so the wheels slip when it speeds up and turns.
+operator could see the robot), at a cruise speed, slowing in turns, with the acceleration limits
+of a joystick driver. It takes these from the env's ``drive_params``, which the env draws for
+each episode from its seed (nominal: the scenario's 0.8 m/s, 1 m/s², 2 rad/s²; see
+:mod:`slamgym.envs.variation`), so every command that drives the route drives the seed's run;
+make the follower (or ``reset()`` it) after ``env.reset()``. On the slippery zone's oily floor
+those accelerations are more than the tyres can transmit, so the wheels slip when it speeds up
+and turns.
 
 At an attempt waypoint (the 30° ramp deck) it drives straight at it; when the robot has stopped
 making progress for ``stall_time_s`` it gives up, reverses to the previous waypoint and carries
@@ -18,17 +22,21 @@ from collections import deque
 
 import numpy as np
 
+from slamgym.envs.variation import DriveParams
 from slamgym.transforms import rpy_from_mat
 
 
 class RouteFollower:
+    """``env`` is the unwrapped SlamEnv; ``cruise_speed`` (m/s), ``max_accel`` (m/s²) and
+    ``max_angular_accel`` (rad/s²), when given, replace the env's ``drive_params``."""
+
     def __init__(
         self,
         env,
         lookahead_m: float = 1.5,
         cruise_speed: float | None = None,
-        max_accel: float = 1.0,
-        max_angular_accel: float = 2.0,
+        max_accel: float | None = None,
+        max_angular_accel: float | None = None,
         max_angular_speed: float = 0.8,
         attempt_speed: float = 0.6,
         stall_time_s: float = 6.0,
@@ -36,12 +44,11 @@ class RouteFollower:
         reverse_speed: float = 0.4,
     ) -> None:
         spec = env.spec_data
+        self.env = env
         self.route = np.asarray(env.route, dtype=float)
         self.attempts = set(spec.attempts)
         self.lookahead = lookahead_m
-        self.cruise = spec.cruise_speed if cruise_speed is None else cruise_speed
-        self.max_accel = max_accel
-        self.max_angular_accel = max_angular_accel
+        self._given = (cruise_speed, max_accel, max_angular_accel)
         self.max_angular_speed = max_angular_speed
         self.attempt_speed = attempt_speed
         self.stall_time = stall_time_s
@@ -50,6 +57,14 @@ class RouteFollower:
         self.reset()
 
     def reset(self) -> None:
+        """Start a lap from the beginning, with the speeds of the env's episode."""
+        drive = getattr(self.env, "drive_params", None)
+        if drive is None:
+            drive = DriveParams.nominal(self.env.spec_data.cruise_speed)
+        given = zip(self._given, (drive.cruise_speed, drive.max_accel, drive.max_angular_accel))
+        self.cruise, self.max_accel, self.max_angular_accel = (
+            float(mine) if mine is not None else env for mine, env in given
+        )
         self.target = 1  # index of the waypoint being driven to
         self._leg_start = None  # start of the current leg when it is not route[target - 1]
         self.mode = "follow"  # follow | climb | retreat

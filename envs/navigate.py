@@ -15,6 +15,7 @@ from slamgym.envs.collision import CollisionTest, RobotFootprint
 from slamgym.envs.free_space import FreeSpace, draw_task, scenario_free_space
 from slamgym.envs.sensor_rig import SensorRig
 from slamgym.envs.sim import HallSim, parse_start_pose, pose_matrix, tipped_over
+from slamgym.envs.variation import Variation, draw_episode, variation_profile
 from slamgym.frontend import FrontendSpec, make_frontend
 from slamgym.realism import Realism, draw_unit, realism_profile, unit_rng
 from slamgym.sensors.encoders import WheelEncoders
@@ -113,9 +114,12 @@ class NavigateEnv(gym.Env):
     ``frontend`` (registry name, "wheel"), ``progress_weight``, ``time_penalty``,
     ``goal_reward``, ``collision_penalty``, ``profile`` (``"realistic"`` | ``"ideal"`` | a
     :class:`~slamgym.realism.Realism`: each episode's robot gets its own tyres, and with
-    ``pose_source="slam"`` its own LiDAR and IMU errors; the laser scan itself is nominal).
+    ``pose_source="slam"`` its own LiDAR and IMU errors; the laser scan itself is nominal),
+    ``variation`` (``"seeded"``: the people start anywhere on their loops and walk at 0.93 …
+    1.07 × 0.8 m/s, see SlamEnv; ``"none"``: the scenario's walks; ``episode_draws``).
 
-    **Version history**: v0, first release; the realism profile (default ``"realistic"``).
+    **Version history**: v0, first release; the realism profile (default ``"realistic"``); the
+    seeded variation of the people's walks (default ``"seeded"``).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -139,8 +143,10 @@ class NavigateEnv(gym.Env):
         collision_penalty: float = 10.0,
         render_mode: str | None = None,
         profile: str | Realism = "realistic",
+        variation: str | Variation = "seeded",
     ) -> None:
         self.realism = realism_profile(profile)
+        self.variation = variation_profile(variation)
         lo, hi = _pair(goal_distance, "goal_distance")
         _positive(goal_tolerance, "goal_tolerance")
         _positive(scan_range, "scan_range")
@@ -221,6 +227,7 @@ class NavigateEnv(gym.Env):
         self.goal = np.zeros(2)
         self.steps = 0
         self.unit = None
+        self.episode_draws = None
         self._mat = np.zeros(9)
 
     # --- Gymnasium API ----------------------------------------------------------------------
@@ -244,6 +251,9 @@ class NavigateEnv(gym.Env):
             sim.set_tyres(self.unit.wheel_radius_m, self.unit.contact_offset_m)
         if self.sensors is not None:
             self.sensors.set_unit(self.realism, self.unit)
+        walks, cruise = sim.pedestrians.nominal_walks, sim.scenario.cruise_speed
+        self.episode_draws = draws = draw_episode(self.variation, cruise, walks, rng)
+        sim.pedestrians.set_walks(draws.walker_phase_m, draws.walker_speed)
         sim.model.opt.disableflags = self._flags_sensing
         sim.reset(start[0], start[1], yaw)
         if self.sensors is not None:

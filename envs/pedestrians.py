@@ -41,6 +41,30 @@ class Pedestrians:
     def __len__(self) -> int:
         return len(self.loops)
 
+    @property
+    def nominal_walks(self) -> tuple[tuple[float, float, float], ...]:
+        """Every walker's (phase m, speed m/s, loop length m) as its scenario gives them."""
+        return tuple(
+            (loop.phase_m, loop.speed, float(self._table[i, int(self._walk[i, 2]), 5]))
+            for i, loop in enumerate(self.loops)
+        )
+
+    def set_walks(self, phases_m, speeds) -> None:
+        """Start walker i ``phases_m[i]`` metres along its loop at t = 0, walking at
+        ``speeds[i]`` m/s (one episode's people; see :mod:`slamgym.envs.variation`)."""
+        phases = np.asarray(phases_m, dtype=float)
+        speed = np.asarray(speeds, dtype=float)
+        n = len(self.loops)
+        if phases.shape != (n,) or speed.shape != (n,):
+            raise ValueError(f"set_walks: expected {n} phases and {n} speeds")
+        if not (np.isfinite(phases).all() and np.isfinite(speed).all() and (speed > 0).all()):
+            raise ValueError(
+                f"set_walks: phases {phases} m, speeds {speed} m/s; expected "
+                "finite phases and speeds > 0"
+            )
+        self._walk[:, 0] = phases
+        self._walk[:, 1] = speed
+
     def poses(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(xy (N,2), yaw (N,)) of every pedestrian at time t."""
         n = len(self.loops)

@@ -14,6 +14,13 @@ from slamgym.envs.route import RouteTracker
 from slamgym.envs.scenarios import get_scenario
 from slamgym.envs.sensor_rig import SensorRig
 from slamgym.envs.sim import HallSim, parse_start_pose, tipped_over
+from slamgym.envs.variation import (
+    DriveParams,
+    Variation,
+    draw_episode,
+    start_pose,
+    variation_profile,
+)
 from slamgym.realism import Realism, draw_unit, realism_profile, unit_rng
 from slamgym.sensors.camera import CameraConfig
 from slamgym.sensors.imu import ImuConfig
@@ -80,7 +87,8 @@ class SlamEnv(gym.Env):
     ``imu`` (:class:`ImuConfig`, ``ImuConfig.ideal()`` for none), ``encoder_ticks`` (per rev,
     4096), ``camera_config`` (:class:`CameraConfig`), ``lidar_threads`` (Embree threads, 1),
     ``render_mode`` (``"rgb_array"``: a chase view), ``profile`` (``"realistic"``, the default,
-    ``"ideal"`` or a :class:`~slamgym.realism.Realism`).
+    ``"ideal"`` or a :class:`~slamgym.realism.Realism`), ``variation`` (``"seeded"``, the
+    default, ``"none"`` or a :class:`~slamgym.envs.variation.Variation`).
 
     **Realism**: with the realistic profile every episode drives another unit of the robot:
     its VLP-16's per-laser origin heights (corrected by the driver, as a real one does) and
@@ -90,10 +98,36 @@ class SlamEnv(gym.Env):
     weak) and come in 2 mm steps. ``"ideal"`` keeps the nominal robot and the plain Gaussian
     range noise: the simulation as it was before the realism model, bit for bit.
 
-    **Reset options**: ``start_pose`` = (x m, y m, yaw rad) starts the robot there instead of on
-    ``route[0]`` facing ``route[1]`` (used by ``slamgym/Navigate-v0``).
+    **Variation**: with ``variation="seeded"`` every seed is another run of the scenario, as a
+    rerun of the real experiment would be (``env.unwrapped.episode_draws``; the bands' sources
+    are in :mod:`slamgym.envs.variation`), each value uniform in its band:
 
-    **Version history**: v0, first release; the realism profile (default ``"realistic"``).
+    ====================  =================================================  ========
+    what                  band                                               unit
+    ====================  =================================================  ========
+    start position        0 … 0.3 along the route's first segment, ±0.2      m
+                          across it
+    start heading         ±3 about the first segment's                       deg
+    cruise speed          0.975 … 1.025 × the scenario's (0.8)               m/s
+    acceleration          0.8 … 1.2 × 1.0                                    m/s²
+    angular acceleration  0.8 … 1.2 × 2.0                                    rad/s²
+    walking speed         0.93 … 1.07 × the scenario's (0.8), per walker     m/s
+    walker's start        anywhere on its loop, per walker                   m
+    ====================  =================================================  ========
+
+    The driver's values are ``env.unwrapped.drive_params``, which the
+    :class:`~slamgym.agents.RouteFollower` reads. The robot unit (``profile``) and the sensor
+    noise come from the seed either way; the variation's draws do not shift them. ``"none"``
+    is the fixed run (the route start, the nominal driver and walks), bit for bit the episodes
+    from before variation existed. A ``Variation`` sets other bands (along <= 1 m, across <=
+    0.5 m, heading <= 10°, scales within 0.5 … 1.5); a value outside raises ``ValueError``
+    naming it.
+
+    **Reset options**: ``start_pose`` = (x m, y m, yaw rad) starts the robot there instead of on
+    ``route[0]`` facing ``route[1]`` (moved by the start offset drawn by the variation).
+
+    **Version history**: v0, first release; the realism profile (default ``"realistic"``); the
+    seeded variation (default ``"seeded"``; ``"none"`` is the run before it).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -111,6 +145,7 @@ class SlamEnv(gym.Env):
         lidar_threads: int = 1,
         render_mode: str | None = None,
         profile: str | Realism = "realistic",
+        variation: str | Variation = "seeded",
     ) -> None:
         get_scenario(scenario)  # an unknown name fails before anything is built
         if not (isinstance(laps, int | float) and math.isfinite(laps) and laps > 0):
@@ -118,6 +153,7 @@ class SlamEnv(gym.Env):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode = {render_mode!r}; expected None or 'rgb_array'")
         self.realism = realism_profile(profile)
+        self.variation = variation_profile(variation)
         self.laps = float(laps)
         self.render_mode = render_mode
         self.sim = HallSim(scenario)
@@ -154,6 +190,8 @@ class SlamEnv(gym.Env):
         self.observation_space = spaces.Dict(obs)
         self._tracker: RouteTracker | None = None
         self.unit = None
+        self.drive_params = DriveParams.nominal(self.spec_data.cruise_speed)
+        self.episode_draws = None
 
     # --- what users and front-ends read -------------------------------------------------------
     model = property(lambda self: self.sim.model, doc="the MuJoCo model (HallSim's)")
@@ -183,12 +221,16 @@ class SlamEnv(gym.Env):
     # --- Gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        start = np.asarray(self.route[0], dtype=float)
-        ahead = np.asarray(self.route[1], dtype=float) - start
-        yaw = math.atan2(ahead[1], ahead[0])
+        draws = draw_episode(
+            self.variation, self.spec_data.cruise_speed, self.pedestrians.nominal_walks,
+            self.np_random,
+        )  # fmt: skip
+        self.episode_draws, self.drive_params = draws, draws.drive
+        x, y, yaw = start_pose(self.route, draws.start_offset)
         if options and options.get("start_pose") is not None:
             x, y, yaw = parse_start_pose(options["start_pose"])
-            start = np.array([x, y])
+        start = np.array([x, y])
+        self.pedestrians.set_walks(draws.walker_phase_m, draws.walker_speed)
         self.unit = None  # the ideal profile draws nothing: its runs are the nominal robot's
         if not self.realism.is_ideal:
             self.unit = draw_unit(self.realism, unit_rng(self.np_random))

@@ -52,14 +52,17 @@ def test_spaces_and_shapes(scenario):
 
 
 def test_reset_places_robot_at_route_start(scenario):
-    env = make(scenario)
-    _, info = env.reset(seed=0)
-    route = env.unwrapped.route
-    T = info["ground_truth"]["pose"]
-    assert np.linalg.norm(T[:2, 3] - np.asarray(route[0])) < 0.02
-    heading = np.asarray(route[1]) - np.asarray(route[0])
-    assert np.dot(T[:2, 0], heading / np.linalg.norm(heading)) > 0.999
-    env.close()
+    """On route[0] facing route[1] for the fixed run; within the seeded band's decimetres and
+    degrees of it otherwise (tests/envs/test_variation.py checks the band)."""
+    for variation, dist, cos in (("none", 0.02, 0.999), ("seeded", 0.4, 0.998)):
+        env = make(scenario, variation=variation)
+        _, info = env.reset(seed=0)
+        route = env.unwrapped.route
+        T = info["ground_truth"]["pose"]
+        assert np.linalg.norm(T[:2, 3] - np.asarray(route[0])) < dist
+        heading = np.asarray(route[1]) - np.asarray(route[0])
+        assert np.dot(T[:2, 0], heading / np.linalg.norm(heading)) > cos
+        env.close()
 
 
 def test_same_seed_reproduces_bit_for_bit():

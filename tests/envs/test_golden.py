@@ -1,7 +1,8 @@
 """Seeded rollouts of the ideal profile are reproduced bit for bit: a refactor that claims "same
 outputs" must keep these hashes, and the realism model must leave the ideal profile as it was.
 A change that means to alter the ideal simulation (physics, sensors, noise) updates them, and
-says so in its commit.
+says so in its commit. The rollouts pin ``variation="none"``, the fixed run: the seeded
+variation (the default) must leave it as it was before variation existed.
 
 Each hash covers every observation, reward, termination flag and info entry of a short
 seeded rollout: SlamEnv driven by the RouteFollower, NavigateEnv by seeded random actions.
@@ -52,8 +53,9 @@ def _feed(h, x) -> None:
         h.update(repr(x).encode())
 
 
-def slam_rollout_hash(scenario: str, steps: int = SLAM_STEPS, seed: int = 3) -> str:
-    env = gym.make(f"slamgym/{scenario}-v0", profile="ideal", disable_env_checker=True)
+def slam_rollout_hash(scenario: str, steps: int = SLAM_STEPS, seed: int = 3, **kwargs) -> str:
+    kwargs = {"profile": "ideal", "variation": "none", "disable_env_checker": True, **kwargs}
+    env = gym.make(f"slamgym/{scenario}-v0", **kwargs)
     h = hashlib.sha256()
     obs, info = env.reset(seed=seed)
     _feed(h, (obs, info))
@@ -69,7 +71,7 @@ def slam_rollout_hash(scenario: str, steps: int = SLAM_STEPS, seed: int = 3) -> 
 
 
 def nav_rollout_hash(scenario: str, steps: int = NAV_STEPS, seed: int = 5, **kwargs) -> str:
-    kwargs = {"profile": "ideal", "disable_env_checker": True, **kwargs}
+    kwargs = {"profile": "ideal", "variation": "none", "disable_env_checker": True, **kwargs}
     env = gym.make("slamgym/Navigate-v0", scenario=scenario, **kwargs)
     h = hashlib.sha256()
     rng = np.random.default_rng(seed)
