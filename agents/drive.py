@@ -36,6 +36,7 @@ class DriveReport:
     table_distance_m: float
     attempts: list = field(default_factory=list)  # ramp-30 attempts on the slope: encoder vs true
     zone_slip: dict | None = None  # slippery zone: slip on the zone against the floor outside
+    draws: dict | None = None  # the run the seed drew: start offset, driver, walks (variation)
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -56,6 +57,14 @@ class DriveReport:
             f"|s|>0.2 in {100 * self.slip_fraction:.1f} % of moving steps",
             f"real-time factor    {self.real_time_factor:8.1f} x  ({self.wall_time_s:.1f} s wall)",
         ]
+        if self.draws:  # what the seed drew (slamgym.envs.variation)
+            (along, across, yaw), d = self.draws["start_offset"], self.draws["drive"]
+            rows += [
+                f"start offset        {along:+.3f} m along, {across:+.3f} m across, "
+                f"{math.degrees(yaw):+.2f} deg",
+                f"driver              {d['cruise_speed']:.3f} m/s, {d['max_accel']:.2f} m/s², "
+                f"{d['max_angular_accel']:.2f} rad/s²",
+            ]
         if self.zone_slip:
             z = self.zone_slip
             rows.append(
@@ -164,6 +173,7 @@ def drive(
         table_distance_m=spec.table_distance_m,
         attempts=attempts,
         zone_slip=_zone_slip(spec.extra, np.asarray(tally.slips), np.asarray(tally.slip_xy)),
+        draws=ep.env.unwrapped.episode_draws.as_dict(),
     )
 
 

@@ -52,14 +52,15 @@ def record(
     camera: bool = False,
     progress: bool = True,
     profile: str = "realistic",
+    variation: str = "seeded",
 ) -> RecordSummary:
     """Record ``laps`` laps of ``scenario`` (scripted teleop, episode ``seed``, realism
-    ``profile``) to ``out``."""
+    ``profile``, ``variation``) to ``out``."""
     spec = get_scenario(scenario)
     out = Path(out)
     if out.exists():  # before the simulator is built
         raise BagError(f"{out} exists; not overwriting it (choose another OUT)")
-    env = make_route_env(spec.name, laps, camera=camera, profile=profile)
+    env = make_route_env(spec.name, laps, camera=camera, profile=profile, variation=variation)
     try:
         return record_episode(
             env, out, seed=seed, metadata={"scenario": spec.name, "laps": laps}, progress=progress

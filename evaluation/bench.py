@@ -85,6 +85,7 @@ def run_scenario(
         record["profile"] = profile
     unit = ep.env.unwrapped.unit
     result["unit"] = None if unit is None else unit.as_dict()
+    result["draws"] = ep.env.unwrapped.episode_draws.as_dict()  # the run the seed drew
     return result
 
 
@@ -170,6 +171,7 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
                 "wall_seconds": res["wall_seconds"],
                 "laps_completed": res["laps_completed"],
                 "unit": res.get("unit"),  # the robot's drawn calibration (realistic profile)
+                "draws": res.get("draws"),  # its start offset, driver and walks (variation)
             }
             for res in results
         },

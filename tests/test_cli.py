@@ -87,3 +87,16 @@ def test_profile_option_reaches_the_env(tmp_path):
     assert ratio["realistic"] > ratio["ideal"] + 0.002
     with pytest.raises(SystemExit):
         main(["drive", "Static", "--profile", "noisy"])
+
+
+def test_variation_option_reaches_the_env(tmp_path):
+    """--variation none drives the fixed run from the route start; seeded draws another."""
+    offsets = {}
+    for variation in ("none", "seeded"):
+        out = tmp_path / f"{variation}.json"
+        args = ["drive", "Static", "--laps", "0.01", "--variation", variation, "--quiet"]
+        assert main([*args, "--json", str(out)]) == 0
+        offsets[variation] = json.loads(out.read_text())["draws"]["start_offset"]
+    assert offsets["none"] == [0.0, 0.0, 0.0] and offsets["seeded"] != offsets["none"]
+    with pytest.raises(SystemExit):
+        main(["drive", "Static", "--variation", "random"])

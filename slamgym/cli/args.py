@@ -84,6 +84,16 @@ def add_profile(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_variation(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--variation",
+        choices=("seeded", "none"),
+        default="seeded",
+        help="what a seed varies: 'seeded' (default: the start pose, the driver's speed and "
+        "accelerations, the people's walks; see the env manual) or 'none' (the fixed run)",
+    )
+
+
 def add_scenarios(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--scenarios", type=scenario_list, default="all", help="comma-separated names or 'all'"

@@ -8,6 +8,7 @@ from slamgym.cli.args import (
     SCENARIO_NAMES,
     add_laps_and_seed,
     add_profile,
+    add_variation,
     scenario_list,
     write_json,
 )
@@ -27,6 +28,7 @@ def add_parser(sub) -> None:
     )
     add_laps_and_seed(p)
     add_profile(p)
+    add_variation(p)
     p.add_argument("--json", metavar="FILE", help="also write the report as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -42,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
             laps=args.laps,
             seed=args.seed,
             progress=not args.quiet,
-            env_kwargs={"profile": args.profile},
+            env_kwargs={"profile": args.profile, "variation": args.variation},
         )
         print("\n".join(report.lines()) + "\n", flush=True)
         reports.append(report.as_dict())

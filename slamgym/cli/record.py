@@ -5,7 +5,13 @@ from __future__ import annotations
 import argparse
 import sys
 
-from slamgym.cli.args import SCENARIO_NAMES, add_laps_and_seed, add_profile, scenario_list
+from slamgym.cli.args import (
+    SCENARIO_NAMES,
+    add_laps_and_seed,
+    add_profile,
+    add_variation,
+    scenario_list,
+)
 
 
 def add_parser(sub) -> None:
@@ -17,13 +23,15 @@ def add_parser(sub) -> None:
         "(PointCloud2: x y z intensity ring time range, 10 Hz), /camera/compressed (JPEG, "
         "30 Hz, with --camera), /imu/data (200 Hz), /odom (wheel odometry), /ground_truth/odom, "
         "/joint_states (encoder angles), /tf, /tf_static, /clock; plus OUT/ground_truth.tum and "
-        "OUT/slamgym.json (with the realism profile and the robot's drawn calibration). "
+        "OUT/slamgym.json (with the realism profile, the robot's drawn calibration and the "
+        "episode's drawn start, driver and walks). "
         "Written to OUT.partial until complete; never overwrites OUT.",
     )
     p.add_argument("scenario", type=scenario_list, help=f"one of {SCENARIO_NAMES}")
     p.add_argument("out", help="bag folder to create (must not exist)")
     add_laps_and_seed(p)
     add_profile(p)
+    add_variation(p)
     p.add_argument("--camera", action="store_true", help="also record the camera (slower)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -45,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
             camera=args.camera,
             progress=not args.quiet,
             profile=args.profile,
+            variation=args.variation,
         )
     except BagError as exc:
         print(f"slamgym record: error: {exc}", file=sys.stderr)

@@ -274,6 +274,10 @@ class BagRecorder:
             "profile": env.realism.name if hasattr(env, "realism") else None,
             "realism": env.realism.as_dict() if hasattr(env, "realism") else None,
             "unit": env.unit.as_dict() if getattr(env, "unit", None) is not None else None,
+            "variation": env.variation.name if hasattr(env, "variation") else None,
+            "episode_draws": (
+                env.episode_draws.as_dict() if getattr(env, "episode_draws", None) else None
+            ),
             "lidar_driver_offsets_m": (
                 None if self._driver_offsets is None else self._driver_offsets.tolist()
             ),

@@ -18,7 +18,7 @@ def _messages(path, topic):
 
 
 def test_topics_types_and_counts(recorded):
-    path, log, _, _, summary = recorded
+    path, log, _, env, summary = recorded
     steps = len(log) - 1
     want = {
         M.SCAN: steps,
@@ -41,6 +41,8 @@ def test_topics_types_and_counts(recorded):
     assert meta["scenario"] == "Ramp30" and meta["seed"] == 3 and meta["steps"] == steps
     assert meta["config"]["encoder_ticks_per_rev"] == 4096
     assert meta["slamgym_version"]
+    drawn = json.loads(json.dumps(env.episode_draws.as_dict()))  # the seed's run, as JSON
+    assert meta["variation"] == "seeded" and meta["episode_draws"] == drawn
 
 
 def test_scan_stamps_and_points_are_the_envs(recorded):
