@@ -144,17 +144,19 @@ def _atomic_write(path: Path, text: str) -> None:
 
 
 def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: float) -> None:
+    from slamgym.evaluation.statistics import seed_statistics
     from slamgym.trajectory import Trajectory, write_tum
 
     records = [
         {k: _plain(r.get(k)) for k in RECORD_FIELDS} for res in results for r in res["records"]
     ]
-    _atomic_write(out / "results.json", json.dumps(records, indent=2))
+    stats = seed_statistics(records)  # over the seeds; nothing with one seed
+    _atomic_write(out / "results.json", json.dumps(records + stats.records(), indent=2))
     csv = [",".join(RECORD_FIELDS)] + [
         ",".join("" if r[k] is None else str(r[k]) for k in RECORD_FIELDS) for r in records
     ]
     _atomic_write(out / "results.csv", "\n".join(csv) + "\n")
-    _atomic_write(out / "results.md", markdown_tables(records, config) + "\n")
+    _atomic_write(out / "results.md", markdown_tables(records, config) + stats.markdown() + "\n")
     for res in results:
         folder = _folder(out, config, res)
         folder.mkdir(parents=True, exist_ok=True)
@@ -185,6 +187,7 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
     for res in results:
         plot_trajectories(res, _folder(out, config, res) / "trajectories.png")
     plot_error_vs_distance(results, out / "error_vs_distance.png")
+    stats.plot(out)
 
 
 def _folder(out: Path, config: BenchConfig, res: dict) -> Path:

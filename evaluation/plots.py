@@ -1,4 +1,5 @@
-"""PNG plots for the bench: top-view trajectories and translation error against distance.
+"""PNG plots for the bench: top-view trajectories, translation error against distance, and the
+seeds' spread as box plots.
 
 Estimates are drawn as they are, anchored at the true start pose (world<-odom = the ground
 truth's first pose), not aligned: the drift a front-end accumulates is what the plot shows.
@@ -63,6 +64,42 @@ def plot_error_vs_distance(results: list[dict], path: Path) -> None:
         ax.legend(fontsize=7)
     for ax in axes.flat[n:]:
         ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_seed_boxes(records: list[dict], path: Path) -> None:
+    """One scenario's per-seed records as box plots: a panel per metric (ATE once, as in
+    results.md; RTE and RRE at every Δ), a box per front-end, each seed a dot on it (those a
+    metric could not be computed for are left out)."""
+    from slamgym.evaluation.statistics import METRICS, ate_delta_m
+
+    deltas = sorted({r["delta_m"] for r in records}, reverse=True)
+    panels = [(ate_delta_m(records), METRICS[0])] + [(d, m) for d in deltas for m in METRICS[1:]]
+    frontends = list(dict.fromkeys(r["frontend"] for r in records))
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.2 * len(panels), 3.8), squeeze=False)
+    for ax, (delta, (key, name, unit, _)) in zip(axes.flat, panels):
+        values = [
+            [
+                float(r[key])
+                for r in records
+                if r["frontend"] == fe and r["delta_m"] == delta and r.get(key) is not None
+                and math.isfinite(r[key])
+            ]
+            for fe in frontends
+        ]  # fmt: skip
+        ax.boxplot([v if v else [math.nan] for v in values], showfliers=False)
+        for i, v in enumerate(values, start=1):
+            ax.plot(np.full(len(v), i) + np.linspace(-0.12, 0.12, len(v)), v, "k.", ms=5)
+        ax.set_xticks(range(1, len(frontends) + 1), frontends, rotation=30, ha="right", fontsize=8)
+        if not any(values):
+            ax.text(0.5, 0.5, "no values", ha="center", transform=ax.transAxes, color="0.4")
+        where = "" if key == "ate_m" else f", Δ = {delta:g} m"
+        ax.set_title(f"{name} ({unit}){where}", fontsize=9)
+        ax.grid(alpha=0.3, axis="y")
+    seeds = sorted({r["seed"] for r in records})
+    fig.suptitle(f"{records[0]['scenario']}: {len(seeds)} seeds ({', '.join(map(str, seeds))})")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -24,7 +24,11 @@ def add_parser(sub) -> None:
         description="Drive every scenario with the scripted teleop, feed every front-end from "
         "the same simulation, score ATE / RTE / RRE like the seed's evaluation tool (evo) at "
         "Δ = 10 m (Table 4.1) and Δ = 1 m (Table 4.2), and write results.json/.csv/.md, TUM "
-        "trajectories, the resolved configuration and PNG plots to --out.",
+        "trajectories, the resolved configuration and PNG plots to --out. With several --seeds "
+        "(each seed is another run: start pose, driver, people, robot unit, noise), results.md "
+        "and results.json also hold each cell's mean, standard deviation, min/max and 95 % "
+        "confidence interval, the spread of each system and paired comparisons (seeds won, "
+        "Wilcoxon signed-rank p), with a box plot per scenario.",
     )
     add_scenarios(p)
     add_frontends(p)
@@ -73,6 +77,8 @@ def run(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - start
     records = [r for res in results for r in res["records"]]
     print("\n" + format_tables(records))
+    if len(config.seed_list) > 1:
+        print(f"\nstatistics over the seeds: {out}/results.md, box plots in {out}/<scenario>/")
     sim = sum(res["sim_seconds"] for res in results)
     print(
         f"\n{sim:.0f} s simulated in {wall:.0f} s wall with {config.workers} worker(s); "

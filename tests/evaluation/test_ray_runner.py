@@ -24,7 +24,8 @@ def local_ray():
 def _records(out):
     records = json.loads((out / "results.json").read_text())
     for r in records:
-        r.pop("seconds_per_scan")  # wall-clock timing, the only field allowed to differ
+        if "kind" not in r:  # a per-seed record (the statistics follow them)
+            r.pop("seconds_per_scan")  # wall-clock timing, the only field allowed to differ
     return records
 
 
@@ -34,8 +35,9 @@ def test_ray_grid_equals_local_runner(tmp_path, local_ray):
     run_bench(BenchConfig(**GRID, seeds=SEEDS, workers=1, out=str(local)))
     run_bench(BenchConfig(**GRID, seeds=SEEDS, ray="local", out=str(on_ray)))
     a, b = _records(local), _records(on_ray)
-    assert len(a) == 2 * 2 * 2  # scenarios x seeds x deltas
-    assert {(r["scenario"], r["seed"]) for r in a} == {
+    runs = [r for r in a if "kind" not in r]
+    assert len(runs) == 2 * 2 * 2  # scenarios x seeds x deltas
+    assert {(r["scenario"], r["seed"]) for r in runs} == {
         (s, seed) for s in GRID["scenarios"] for seed in SEEDS
     }
     assert a == b
