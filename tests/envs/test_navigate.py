@@ -143,8 +143,8 @@ def test_slam_pose_source_uses_the_wheel_estimate():
 
 
 def test_pedestrian_contact_is_a_collision():
-    env = NavigateEnv("Dynamic")
-    xy, _ = env.sim.pedestrians.poses(0.0)  # where reset puts the people
+    env = NavigateEnv("Dynamic", variation="none")
+    xy, _ = env.sim.pedestrians.poses(0.0)  # where reset puts the people (the fixed walks)
     person = xy[0]
     env.reset(seed=0, options={"start_pose": (person[0] + 0.3, person[1], 0.0)})
     _, _, term, _, info = env.step(np.zeros(2))
@@ -178,7 +178,7 @@ def test_pedestrian_ray_culling_keeps_every_hit():
     """The scan casts at people only the rays that can see them: every ray that hits a person
     within range is among them, and the scan equals the one with every ray cast at the people
     (noise on, the same draws)."""
-    env = NavigateEnv("Dynamic")
+    env = NavigateEnv("Dynamic", variation="none")  # the fixed walks: known before reset
     caster = env.scan.dynamic
     every_ray = np.arange(len(env.scan.directions))
     rng = np.random.default_rng(4)
