@@ -89,6 +89,7 @@ def run_scenario(
         record["profile"] = profile
     unit = ep.env.unwrapped.unit
     result["unit"] = None if unit is None else unit.as_dict()
+    result["draws"] = ep.env.unwrapped.episode_draws.as_dict()  # the run the seed drew
     return result
 
 
@@ -171,16 +172,20 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
 
 
 def write_tables(out: Path, config: BenchConfig, results: list[dict], wall: float) -> None:
-    """results.json/.csv/.md, config.json and the error plot over all ``results``."""
+    """results.json/.csv/.md, config.json, the error plot and (several seeds) the statistics
+    over all ``results``."""
+    from slamgym.evaluation.statistics import seed_statistics
+
     records = [
         {k: _plain(r.get(k)) for k in RECORD_FIELDS} for res in results for r in res["records"]
     ]
-    _atomic_write(out / "results.json", json.dumps(records, indent=2))
+    stats = seed_statistics(records)  # over the seeds; nothing with one seed
+    _atomic_write(out / "results.json", json.dumps(records + stats.records(), indent=2))
     csv = [",".join(RECORD_FIELDS)] + [
         ",".join("" if r[k] is None else str(r[k]) for k in RECORD_FIELDS) for r in records
     ]
     _atomic_write(out / "results.csv", "\n".join(csv) + "\n")
-    _atomic_write(out / "results.md", markdown_tables(records, config) + "\n")
+    _atomic_write(out / "results.md", markdown_tables(records, config) + stats.markdown() + "\n")
     resolved = {
         "bench": asdict(config),
         "deltas_m": DELTAS,
@@ -191,6 +196,7 @@ def write_tables(out: Path, config: BenchConfig, results: list[dict], wall: floa
                 "wall_seconds": res["wall_seconds"],
                 "laps_completed": res["laps_completed"],
                 "unit": res.get("unit"),  # the robot's drawn calibration (realistic profile)
+                "draws": res.get("draws"),  # its start offset, driver and walks (variation)
             }
             for res in results
         },
@@ -202,6 +208,7 @@ def write_tables(out: Path, config: BenchConfig, results: list[dict], wall: floa
     from slamgym.evaluation.plots import plot_error_vs_distance
 
     _atomic_plot(plot_error_vs_distance, results, out / "error_vs_distance.png")
+    stats.plot(out)
 
 
 def write_run_files(out: Path, config: BenchConfig, res: dict) -> dict:

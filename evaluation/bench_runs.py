@@ -75,6 +75,7 @@ def save_run(out: str | os.PathLike, config, result: dict) -> Path:
         "wall_seconds": result["wall_seconds"],
         "laps_completed": result["laps_completed"],
         "unit": result.get("unit"),
+        "draws": result.get("draws"),
         "tum": {
             "ground_truth": tum["ground_truth"].relative_to(out).as_posix(),
             "estimates": {n: p.relative_to(out).as_posix() for n, p in tum["estimates"].items()},

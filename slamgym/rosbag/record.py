@@ -285,6 +285,10 @@ class BagRecorder:
                 if getattr(getattr(env, "sensors", None), "intensity", False)
                 else "synthetic"
             ),
+            "variation": env.variation.name if hasattr(env, "variation") else None,
+            "episode_draws": (
+                env.episode_draws.as_dict() if getattr(env, "episode_draws", None) else None
+            ),
             "lidar_driver_offsets_m": (
                 None if self._driver_offsets is None else self._driver_offsets.tolist()
             ),

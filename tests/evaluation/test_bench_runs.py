@@ -47,10 +47,11 @@ def _strict_json(path: Path):
 
 
 def _tables(out: Path) -> tuple[list, str]:
-    """results.json without the wall-clock timings, and results.md's Tables 4.1 / 4.2."""
+    """results.json (per-seed records and the statistics over them) without the wall-clock
+    timings, and results.md's Tables 4.1 / 4.2."""
     records = _strict_json(out / "results.json")
     for r in records:
-        r.pop("seconds_per_scan")  # the one figure that differs between two runs of a grid
+        r.pop("seconds_per_scan", None)  # the one figure that differs between two runs of a grid
     return records, (out / "results.md").read_text().split("### ms per scan")[0]
 
 
@@ -82,7 +83,8 @@ def test_a_killed_bench_resumes_to_the_tables_of_an_uninterrupted_one(tmp_path):
     whole = tmp_path / "whole"
     assert main(["bench", *GRID, "--workers", "1", "--out", str(whole)]) == 0
     assert _tables(killed) == _tables(whole)  # bit-equal figures
-    assert len(_tables(whole)[0]) == 3 * 2  # seeds x deltas
+    per_seed = [r for r in _tables(whole)[0] if "kind" not in r]  # not the statistics
+    assert len(per_seed) == 3 * 2  # seeds x deltas
 
 
 def test_ctrl_c_stops_the_workers_and_says_how_to_resume(tmp_path):

@@ -18,7 +18,7 @@ def _messages(path, topic):
 
 
 def test_topics_types_and_counts(recorded):
-    path, log, _, _, summary = recorded
+    path, log, _, env, summary = recorded
     steps = len(log) - 1
     want = {
         M.SCAN: steps,
@@ -43,6 +43,8 @@ def test_topics_types_and_counts(recorded):
     assert meta["profile"] == "realistic" and meta["lidar_intensity"] == "calibrated_reflectivity"
     assert meta["realism"]["floor"]["din18202_row"] == 3
     assert meta["slamgym_version"]
+    drawn = json.loads(json.dumps(env.episode_draws.as_dict()))  # the seed's run, as JSON
+    assert meta["variation"] == "seeded" and meta["episode_draws"] == drawn
 
 
 def test_scan_stamps_and_points_are_the_envs(recorded):
