@@ -33,7 +33,8 @@ def effects() -> list[str]:
 
 def profiles() -> list[Realism]:
     real = Realism.realistic()
-    return [real, Realism.ideal(), *(real.without(e) for e in effects())]
+    # every LiDAR effect off at once too: what the LiDAR model contributes as a whole
+    return [real, Realism.ideal(), real.without("lidar"), *(real.without(e) for e in effects())]
 
 
 def run(profile: Realism, scenario: str, laps: float, seed: int) -> dict:

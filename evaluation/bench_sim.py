@@ -88,7 +88,8 @@ def _lidar_timings(env, repeats: int) -> dict:
 
 def _realism_overhead_ms(name: str, seed: int, repeats: int) -> dict:
     """The realistic profile's scan against the ideal one's, alternating, at the same moment
-    of the same drive: median ms of each and of their paired difference."""
+    of the same drive: median ms of each and of their paired difference; then whole steps of
+    both envs driving on, alternating (the floor's contacts are in the physics, not the scan)."""
     envs, scans = [], []
     for profile in ("ideal", "realistic"):
         env = gym.make(f"slamgym/{name}-v0", profile=profile, disable_env_checker=True).unwrapped
@@ -98,10 +99,14 @@ def _realism_overhead_ms(name: str, seed: int, repeats: int) -> dict:
         base, rng = env.substep_poses, np.random.default_rng(0)
         scans.append(lambda env=env, base=base, rng=rng: env.lidar.scan(env.data, base, rng))
         envs.append(env)
-    pairs = []
+    pairs, steps = [], []
     for _ in range(repeats):
         ideal, real = (_median_ms(scan, 1) for scan in scans)
         pairs.append((ideal, real))
+    # a whole step (20 physics substeps on the flat or uneven floor, the scan, the IMU), paired
+    forward = np.array([0.5, 0.0], np.float32)
+    for _ in range(repeats):
+        steps.append(tuple(_median_ms(lambda env=env: env.step(forward), 1) for env in envs))
     for env in envs:
         env.close()
     ideal, real = np.median(np.asarray(pairs), axis=0)
@@ -109,6 +114,7 @@ def _realism_overhead_ms(name: str, seed: int, repeats: int) -> dict:
         "lidar_ideal_ms": float(ideal),
         "lidar_realistic_ms": float(real),
         "realism_overhead_ms": float(np.median([r - i for i, r in pairs])),
+        "realism_step_overhead_ms": float(np.median([r - i for i, r in steps])),
     }
 
 
@@ -160,7 +166,7 @@ def format_table(results: list[dict]) -> str:
     head = (
         f"{'scenario':<18} {'RTF':>6} {'physics RTF':>11} {'LiDAR ms':>9} "
         f"{'mj_multiRay 1 call':>18} {'per column':>10} {'speed-up':>8} {'realism ms':>10} "
-        f"{'camera ms':>9}"
+        f"{'/ step':>6} {'camera ms':>9}"
     )
     rows = [head, "-" * len(head)]
     for r in results:
@@ -169,12 +175,14 @@ def format_table(results: list[dict]) -> str:
             f"{r['scenario']:<18} {r['real_time_factor']:6.1f} {r['physics_only_rtf']:11.0f} "
             f"{r['lidar_ms']:9.2f} {r['mj_multiray_one_call_ms']:18.2f} "
             f"{r['mj_multiray_per_column_ms']:10.2f} "
-            f"{r['lidar_speedup_vs_mj_multiray']:7.1f}x {r['realism_overhead_ms']:10.2f} {cam}"
+            f"{r['lidar_speedup_vs_mj_multiray']:7.1f}x {r['realism_overhead_ms']:10.2f} "
+            f"{r['realism_step_overhead_ms']:6.2f} {cam}"
         )
     rows.append(
         "RTF: sim seconds per wall second on one core, full LiDAR + IMU + encoders, no camera; "
         "LiDAR ms: one 28,800-ray spinning scan (Embree static + MuJoCo moving geoms); "
         "mj_multiRay: the same rays cast by MuJoCo alone; speed-up = per-column / LiDAR; "
-        "realism ms: the realistic scan minus the ideal one, paired. Medians of repeated runs."
+        "realism ms: the realistic scan minus the ideal one, paired; / step: the same for a "
+        "whole env step (physics on the uneven floor included). Medians of repeated runs."
     )
     return "\n".join(rows)

@@ -10,8 +10,9 @@ the energy-weighted range (the "veil" points between an edge and its background,
 Krotkov 1992); farther apart the stronger echo wins (the VLP-16's strongest-return mode). Beyond
 an edge into nothing the lost fraction only weakens the echo, which may then drop out.
 
-An edge is where the neighbour's hit is off the plane of this hit by more than ``edge_tol``
-(a continuous surface, however oblique, mixes nothing), or where one of the two is a person.
+An edge is where two neighbours' ranges differ by more than ``edge_tol`` and one hit is off
+the other's plane by more than that (a continuous surface, however oblique, mixes nothing), or
+one of the two is a person.
 """
 
 from __future__ import annotations
@@ -68,20 +69,19 @@ def echoes(
     if not mix:
         return
     for i in range(n_rings):
+        e2 = energy[i, 0]
         for j in range(n_cols - 1):
             t1, t2 = true[i, j], true[i, j + 1]
+            e1, e2 = e2, energy[i, j + 1]  # the unmixed echoes (mixing writes behind)
             if not (t1 < np.inf or t2 < np.inf):
                 continue
-            e1, p1 = _echo(t1, t_static, normals, rays, faces, rho, i, j)
-            e2, p2 = _echo(t2, t_static, normals, rays, faces, rho, i, j + 1)
             if t1 < np.inf and t2 < np.inf:
-                if p1 or p2:
-                    if abs(t1 - t2) <= edge_tol:
+                if abs(t1 - t2) <= edge_tol:
+                    continue  # one surface, or two so close that mixing moves nothing
+                p1, p2 = t1 < t_static[i, j], t2 < t_static[i, j + 1]
+                if not (p1 or p2) and _on_plane_of(j, j + 1, t1, t2, normals, rays, i, edge_tol):
+                    if _on_plane_of(j + 1, j, t2, t1, normals, rays, i, edge_tol):
                         continue
-                elif _on_plane_of(j, j + 1, t1, t2, normals, rays, i, edge_tol) and _on_plane_of(
-                    j + 1, j, t2, t1, normals, rays, i, edge_tol
-                ):
-                    continue
             edge = uniform[i, j] * spacing  # the edge's angle past column j
             if edge < half_width:  # column j's spot reaches over the edge
                 f = (half_width - edge) / (2.0 * half_width)

@@ -4,6 +4,8 @@ Who is cast is decided by geom groups (``slamgym.constants``):
 
 * group 0, the static world (boxes, planes, meshes): triangulated ONCE into an Open3D/Embree
   :class:`StaticScene` (``open3d.t.geometry.RaycastingScene``), ~4x faster than ``mj_multiRay``;
+  its height fields (the uneven floor) are walked cell by cell instead
+  (:mod:`slamgym.sensors.heightfield_cast`), the same triangles without a deep BVH;
 * group 2, moving bodies (pedestrians): cast with MuJoCo's ``mj_multiRay`` against the poses in
   ``MjData`` by :class:`~slamgym.sensors.dynamic_caster.DynamicCaster`, after culling by the
   geoms' bounding spheres;
@@ -27,6 +29,7 @@ import numpy as np
 import open3d as o3d
 
 from slamgym.constants import GROUP_DYNAMIC, GROUP_ROBOT, GROUP_ROBOT_COLLISION, GROUP_STATIC
+from slamgym.sensors.heightfield_cast import HeightFields
 
 __all__ = [
     "PLANE_INFINITE_HALF_SIZE",
@@ -192,8 +195,17 @@ class StaticScene:
         if int(nthreads) < 0:
             raise RaycastError(f"nthreads must be >= 0 (0 = all cores), got {nthreads}")
         self.nthreads = int(nthreads)
-        vertices, faces, self.face_geom = static_triangles(model, data, group, exclude)
+        # height fields (the uneven floor) are met cell by cell, not as Embree triangles
+        ids = np.flatnonzero((model.geom_group == group) & ray_visible(model))
+        ids = ids[~np.isin(ids, np.asarray(exclude, dtype=int))]
+        fields = ids[model.geom_type[ids] == mujoco.mjtGeom.mjGEOM_HFIELD]
+        vertices, faces, face_geom = static_triangles(
+            model, data, group, tuple(exclude) + tuple(int(g) for g in fields)
+        )
         self.n_triangles = len(faces)
+        self.heightfields = HeightFields(model, data, fields)
+        #: the geom of each face index a cast returns: Embree's triangles, then one per field
+        self.face_geom = np.concatenate([face_geom, fields]).astype(int)
         self._scene: o3d.t.geometry.RaycastingScene | None = None
         if self.n_triangles:
             self._scene = o3d.t.geometry.RaycastingScene(nthreads=self.nthreads)
@@ -209,8 +221,11 @@ class StaticScene:
         """
         _check_rays(rays)
         if self._scene is None:
-            return np.full(rays.shape[:-1], np.inf, dtype=np.float32)
-        return self._cast(rays)["t_hit"].numpy()
+            t = np.full(rays.shape[:-1], np.inf, dtype=np.float32)
+        else:
+            t = self._cast(rays)["t_hit"].numpy()
+        self.heightfields.cast_distances(rays, t)
+        return t
 
     def _cast(self, rays: np.ndarray) -> dict:
         return self._scene.cast_rays(o3d.core.Tensor.from_numpy(rays), nthreads=self.nthreads)
@@ -219,15 +234,19 @@ class StaticScene:
         """:meth:`cast_rays` and what was hit: ``(t, normals (..., 3) float32 world unit
         normals of the hit triangles, faces (...,) int64 triangle index, -1 on a miss)``;
         ``face_geom[faces]`` is the geom hit."""
-        if self._scene is None:
-            t = self.cast_rays(rays)  # all misses
-            return t, np.zeros(rays.shape[:-1] + (3,), np.float32), np.full(t.shape, -1)
         _check_rays(rays)
-        out = self._cast(rays)
-        t = out["t_hit"].numpy()
-        faces = out["primitive_ids"].numpy().astype(np.int64)
-        faces[~np.isfinite(t)] = -1
-        return t, out["primitive_normals"].numpy(), faces
+        if self._scene is None:
+            t = np.full(rays.shape[:-1], np.inf, dtype=np.float32)
+            normals = np.zeros(rays.shape[:-1] + (3,), np.float32)
+            faces = np.full(t.shape, -1, dtype=np.int64)
+        else:
+            out = self._cast(rays)
+            t = out["t_hit"].numpy()
+            faces = out["primitive_ids"].numpy().astype(np.int64)
+            faces[~np.isfinite(t)] = -1
+            normals = out["primitive_normals"].numpy()
+        self.heightfields.cast(rays, t, normals, faces, self.n_triangles)
+        return t, normals, faces
 
     def cast(self, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
         """Distances (N,) float64 along unit ``directions`` (N,3) from ``origins`` (N,3) or (3,)."""
