@@ -52,6 +52,7 @@ class BenchConfig:
     seeds: tuple[int, ...] = ()  # the seed axis of the grid; empty = (seed,)
     ray: str | None = None  # run on Ray: "local" starts one here, else a cluster address
     profile: str = "realistic"  # the envs' realism profile (slamgym.realism)
+    variation: str = "seeded"  # what a seed varies (slamgym.envs.variation)
 
     @property
     def seed_list(self) -> tuple[int, ...]:
@@ -65,9 +66,11 @@ def run_scenario(
     seed: int,
     slot: int,
     profile: str = "realistic",
+    variation: str = "seeded",
     on_step=None,
 ):
-    """One simulation of ``scenario`` (realism ``profile``) feeding every front-end (names, made
+    """One simulation of ``scenario`` (realism ``profile``, seed ``variation``) feeding every
+    front-end (names, made
     here); picklable results. ``on_step(obs, info)`` sees every step; without it a tqdm bar at
     ``slot`` shows the run's progress."""
     from slamgym.agents.episode import run_route_episode
@@ -80,8 +83,9 @@ def run_scenario(
     name = get_scenario(scenario).name
     wall = time.perf_counter()
     ep = run_route_episode(
-        name, laps, seed, env_kwargs={"profile": profile}, wrap=evaluate, on_step=on_step,
-        progress=on_step is None, desc=f"{name:<18}", position=slot,
+        name, laps, seed, env_kwargs={"profile": profile, "variation": variation},
+        wrap=evaluate, on_step=on_step, progress=on_step is None, desc=f"{name:<18}",
+        position=slot,
     )  # fmt: skip
     result = episode_result(ep.env, name, seed, ep.env.frontends, ep.info, wall)
     result["laps_completed"] = ep.laps_completed
@@ -139,7 +143,7 @@ def run_bench(config: BenchConfig, resume: bool = False, progress: bool = True) 
         finished = {}
     todo = [run for run in grid if run not in finished]
     jobs = [
-        (s, config.frontends, config.laps, seed, i, config.profile)
+        (s, config.frontends, config.laps, seed, i, config.profile, config.variation)
         for i, (s, seed) in enumerate(todo)
     ]
     expected = [get_scenario(s).table_duration_s * config.laps / 2.0 for s, _ in todo]
@@ -331,6 +335,8 @@ def bench_command(config: BenchConfig) -> str:
         f"--seeds {','.join(map(str, config.seeds))}" if config.seeds else f"--seed {config.seed}",
         f"--profile {config.profile}",
     ]
+    if config.variation != "seeded":
+        parts.append(f"--variation {config.variation}")
     return " ".join(parts)
 
 

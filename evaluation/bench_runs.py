@@ -23,7 +23,12 @@ from pathlib import Path
 import numpy as np
 
 RUNS = "runs"  # the folder under OUT
-SETTINGS = ("frontends", "laps", "profile")  # what a bench must share with a run it reuses
+SETTINGS = (
+    "frontends",
+    "laps",
+    "profile",
+    "variation",
+)  # what a bench must share with a run it reuses
 RUN_KEYS = {"settings", "scenario", "seed", "records", "configs", "tum"}
 METRICS = ("ate_m", "rte_pct", "rre_deg_per_m", "coverage", "distance_m", "n_poses")  # NaN-able
 
@@ -54,7 +59,12 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
 
 def settings(config) -> dict:
     """The settings a run of ``config`` (a ``BenchConfig``) is reusable under."""
-    return {"frontends": list(config.frontends), "laps": config.laps, "profile": config.profile}
+    return {
+        "frontends": list(config.frontends),
+        "laps": config.laps,
+        "profile": config.profile,
+        "variation": config.variation,
+    }
 
 
 def save_run(out: str | os.PathLike, config, result: dict) -> Path:

@@ -14,6 +14,7 @@ from slamgym.cli.args import (
     add_laps_and_seed,
     add_profile,
     add_scenarios,
+    add_variation,
     seed_list,
     would_overwrite,
 )
@@ -38,6 +39,7 @@ def add_parser(sub) -> None:
     add_frontends(p)
     add_laps_and_seed(p)
     add_profile(p)
+    add_variation(p)
     p.add_argument("--out", default="bench_results", help="output folder (bench_results)")
     p.add_argument(
         "--workers", type=int, default=os.cpu_count() or 1, help="parallel scenarios (all cores)"
@@ -50,7 +52,7 @@ def add_parser(sub) -> None:
         "--resume",
         action="store_true",
         help="keep the runs already finished in --out/runs/ (run with the same --frontends, "
-        "--laps and --profile), run the rest, and write the tables from all of them",
+        "--laps, --profile and --variation), run the rest, and write the tables from all of them",
     )
     p.add_argument(
         "--seeds",
@@ -94,6 +96,7 @@ def run(args: argparse.Namespace) -> int:
         seeds=tuple(args.seeds or ()),
         ray=args.ray,
         profile=args.profile,
+        variation=args.variation,
     )
     grid = [(s, seed) for s in config.scenarios for seed in config.seed_list]
     start = time.perf_counter()

@@ -52,3 +52,28 @@ def test_results_md_names_the_command_that_wrote_it():
 
     args = build_parser().parse_args(command.split()[1:])  # it parses as it reads
     assert (args.laps, args.seeds, args.profile) == (0.5, [0, 1], "ideal")
+
+
+def test_variation_none_benches_the_fixed_run(tmp_path):
+    """--variation none: every seed starts on the route's start and drives the nominal driver;
+    the default varies both."""
+    from slamgym.evaluation.bench import bench_command
+
+    draws = {}
+    for variation in ("none", "seeded"):
+        config = BenchConfig(
+            scenarios=("Static",), frontends=("wheel",), laps=0.02, seeds=(0, 1), workers=1,
+            out=str(tmp_path / variation), variation=variation,
+        )  # fmt: skip
+        run_bench(config)
+        runs = json.loads((tmp_path / variation / "config.json").read_text())["runs"]
+        draws[variation] = [run["draws"] for run in runs.values()]
+    assert all(d["start_offset"] == [0.0, 0.0, 0.0] for d in draws["none"])
+    assert draws["none"][0]["drive"] == draws["none"][1]["drive"]
+    seeded = draws["seeded"]
+    assert seeded[0]["start_offset"] != seeded[1]["start_offset"]
+    assert seeded[0]["drive"] != draws["none"][0]["drive"]
+    assert bench_command(config).endswith("--profile realistic")  # the default is not spelled
+    assert bench_command(BenchConfig(("Static",), ("wheel",), variation="none")).endswith(
+        "--variation none"
+    )

@@ -68,7 +68,12 @@ def test_a_killed_bench_resumes_to_the_tables_of_an_uninterrupted_one(tmp_path):
     assert 1 <= len(saved) < 3  # killed with runs to go
     for path in saved:
         run = _strict_json(path)
-        assert run["settings"] == {"frontends": ["wheel"], "laps": 0.02, "profile": "realistic"}
+        assert run["settings"] == {
+            "frontends": ["wheel"],
+            "laps": 0.02,
+            "profile": "realistic",
+            "variation": "seeded",
+        }
         assert {r["frontend"] for r in run["records"]} == {"wheel"}
         for tum in (run["tum"]["ground_truth"], *run["tum"]["estimates"].values()):
             assert len(read_tum(killed / tum).stamps) > 10  # its TUM files are whole
@@ -122,7 +127,9 @@ def _run_file(out: Path, laps: float) -> Path:
     path = out / "runs" / "Static__seed0.json"
     path.parent.mkdir(parents=True)
     run = {
-        "settings": {"frontends": ["wheel"], "laps": laps, "profile": "realistic"},
+        "settings": {
+            "frontends": ["wheel"], "laps": laps, "profile": "realistic", "variation": "seeded"
+        },
         "scenario": "Static", "seed": 0, "records": [], "configs": {},
         "tum": {"ground_truth": "Static/ground_truth.tum", "estimates": {}},
     }  # fmt: skip
