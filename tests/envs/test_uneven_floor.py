@@ -153,3 +153,50 @@ def test_the_ideal_and_flat_profiles_keep_the_plane():
         assert sim.floor is None
         assert not (sim.model.geom_type == mujoco.mjtGeom.mjGEOM_HFIELD).any()
     assert C.WHEEL_RADIUS > 0
+
+
+def test_oblique_rays_meet_the_floor_where_mujoco_does(slippery):
+    """The LiDAR's descending rays (-15° ... -1°) walk the height field cell by cell: the hit
+    distance and normal are MuJoCo's (mj_ray on the same model), across tiles and zone."""
+    sim = slippery
+    scene = StaticScene(sim.model, sim.data)
+    rng = np.random.default_rng(2)
+    n = 600
+    origins = np.column_stack(
+        [rng.uniform(-20, 20, n), rng.uniform(-14, 14, n), rng.uniform(0.5, 1.0, n)]
+    )
+    el = np.radians(rng.uniform(-15.0, -1.0, n))
+    az = rng.uniform(-math.pi, math.pi, n)
+    dirs = np.column_stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+    rays = np.hstack([origins, dirs]).astype(np.float32)
+    t, normals, faces = scene.cast_rays_with_surface(rays)
+    m, d = sim.model, sim.data
+    gid = np.zeros(1, np.int32)
+    group = np.array([1, 0, 0, 0, 0, 0], np.uint8)
+    checked = 0
+    for k in range(n):
+        o, v = rays[k, :3].astype(float), rays[k, 3:].astype(float)
+        dist = mujoco.mj_ray(m, d, o, v, group, 1, -1, gid)
+        if dist < 0 or m.geom_type[gid[0]] != mujoco.mjtGeom.mjGEOM_HFIELD:
+            continue
+        checked += 1
+        assert t[k] == pytest.approx(dist, abs=2e-4)
+        assert scene.face_geom[faces[k]] == gid[0]
+        expected = _triangle_normal(sim.floor, o + dist * v)
+        np.testing.assert_allclose(normals[k], expected, atol=1e-5)  # its triangle's normal
+    assert checked > 200
+
+
+def _triangle_normal(field, p) -> np.ndarray:
+    """The upward unit normal of the field's triangle under point p (MuJoCo's split)."""
+    s = field.spacing
+    u, v = (p[0] - field.x0) / s, (p[1] - field.y0) / s
+    j, i = int(math.floor(u)), int(math.floor(v))
+    h = field.heights
+    corner = lambda a, b: np.array([(j + b) * s, (i + a) * s, h[i + a, j + b]])  # noqa: E731
+    if u - j >= v - i:  # (0,0), (0,1), (1,1)
+        a, b, c = corner(0, 0), corner(0, 1), corner(1, 1)
+    else:  # (0,0), (1,1), (1,0)
+        a, b, c = corner(0, 0), corner(1, 1), corner(1, 0)
+    n = np.cross(b - a, c - a)
+    return n / np.linalg.norm(n) * np.sign(n[2])
