@@ -5,12 +5,16 @@ Per scan (``update``), one stage per comment in :meth:`VineSlam.update`:
 1. prior: the odometry front-end named by ``prior`` (``wheel``, ``lidar``, ``lidar-inertial``;
    the seed's contribution was swapping it) gives its pose; its motion since the last scan,
    ``delta`` = base_link(k-1)<-base_link(k), drives the filter;
-2. deskew: every point moved into the LiDAR frame at the end of the revolution with that motion;
+2. deskew: every point moved into the LiDAR frame at the end of the revolution with that motion
+   (the wheels') or with the filter's own motion over the last scan (the LiDAR priors');
 3. features (base_link): corners and planars from the curvature along each ring (LeGO-LOAM's
    stages, :mod:`.vineslam_pf.features`), semiplanes by RANSAC with convex hulls
    (:mod:`.vineslam_pf.semiplanes`);
 4. predict: each particle moves by ``delta`` plus noise growing with it
-   (:mod:`.vineslam_pf.motion`);
+   (:mod:`.vineslam_pf.motion`); with a ``fallback`` odometry (the wheels, for the LiDAR
+   priors) a share of the particles moves by the fallback's motion instead, so when the prior
+   fails (a LiDAR odometry spinning or jumping where the hall gives it no hold) some particles
+   are still where the robot is and the map's likelihood picks them (docs/vineslam.md);
 5. weight: log-likelihood of the features against the voxel-grid map of features and of the
    semiplanes against the mapped semiplanes (:mod:`.vineslam_pf.likelihood`);
 6. estimate: the weighted mean of the particles (or the best one), returned as odom<-base_link;
@@ -91,6 +95,13 @@ class VineSlam(Frontend):
             updated at the same pose.
         voxel: feature-map voxel (m); ``truncation`` (m) distance cap of the lookup.
         plane_voxel (m), plane_range (m): the cloud the semiplanes are fitted to.
+        fallback: a second odometry (``wheel`` or None) proposing the motion of a
+            ``fallback_share`` of the particles each scan; default ``wheel`` for the LiDAR
+            priors, None for the wheel prior.
+        deskew_with: the motion the scan is deskewed with: ``prior`` (this revolution's, as the
+            prior measured it) or ``estimate`` (the filter's over the last scan, constant
+            velocity); default ``prior`` for the wheels, ``estimate`` for the LiDAR priors,
+            whose failures (a spin of 10 deg per scan) would otherwise distort the scan itself.
         seed: the filter's random generator (noise, RANSAC, resampling).
     """
 
@@ -113,6 +124,9 @@ class VineSlam(Frontend):
         plane_voxel: float = 0.3,
         plane_range: float = 25.0,
         features: FeatureConfig | None = None,
+        fallback: str | None = "default",
+        fallback_share: float = 0.2,
+        deskew_with: str = "default",
         seed: int = 0,
     ) -> None:
         if prior not in PRIORS:
@@ -121,6 +135,12 @@ class VineSlam(Frontend):
             raise ValueError(f"particles must be an integer >= 1, got {particles!r}")
         if estimate not in ("mean", "best"):
             raise ValueError(f"estimate must be 'mean' or 'best', got {estimate!r}")
+        if fallback == "default":
+            fallback = None if prior == "wheel" else "wheel"
+        if fallback not in (None, "wheel"):
+            raise ValueError(f"vineslam fallback must be 'wheel' or None, got {fallback!r}")
+        if not 0.0 <= fallback_share < 1.0:
+            raise ValueError(f"fallback_share must be in [0, 1), got {fallback_share!r}")
         if not 0.0 <= resample_ess <= 1.0:
             raise ValueError(f"resample_ess must be in [0, 1], got {resample_ess!r}")
         for key, value in (
@@ -143,12 +163,23 @@ class VineSlam(Frontend):
         self.feature_cfg = features if features is not None else FeatureConfig()
         self.seed = seed
         self.prior = make_prior(prior)  # fails now, with a clear message, if it is missing
+        self.fallback_name, self.fallback_share = fallback, float(fallback_share)
+        if deskew_with == "default":
+            deskew_with = "prior" if prior == "wheel" else "estimate"
+        if deskew_with not in ("prior", "estimate"):
+            raise ValueError(f"deskew_with must be 'prior' or 'estimate', got {deskew_with!r}")
+        self.deskew_with = deskew_with
+        self.fallback = None if fallback is None else make_prior(fallback)
         self.spec: FrontendSpec | None = None
         self.timing: dict[str, float] = {}
 
     def reset(self, spec: FrontendSpec) -> None:
         self.spec = spec
         self.prior.reset(spec)
+        if self.fallback is not None:
+            self.fallback.reset(spec)
+        self._fallback_pose: np.ndarray | None = None
+        self.fallback_wins = 0  # scans whose best particle moved by the fallback
         self.rng = np.random.default_rng(self.seed)
         self._T_bl = np.asarray(spec.extrinsics["lidar"], dtype=float)  # base_link<-lidar
         self._T_bl_inv = np.linalg.inv(self._T_bl)
@@ -158,6 +189,7 @@ class VineSlam(Frontend):
         self.semiplanes = SemiplaneMap()
         self._prior_pose: np.ndarray | None = None
         self._pose = np.eye(4)
+        self._motion = np.eye(4)  # the estimate's motion over the last scan
         self.resamples = 0
         self.timing = {}
 
@@ -176,6 +208,13 @@ class VineSlam(Frontend):
             self._prior_pose = prior_pose
         delta = np.linalg.inv(self._prior_pose) @ prior_pose
         self._prior_pose = prior_pose
+        fb_delta = None
+        if self.fallback is not None:
+            fb_pose = np.asarray(self.fallback.update(obs, time), dtype=float)
+            if self._fallback_pose is None:
+                self._fallback_pose = fb_pose
+            fb_delta = np.linalg.inv(self._fallback_pose) @ fb_pose
+            self._fallback_pose = fb_pose
         t0 = self._tick("prior", t0)
         points, times, rings = self.spec.lidar_points(obs["lidar"])
         if len(points) == 0:  # the reset observation has no revolution yet
@@ -184,7 +223,8 @@ class VineSlam(Frontend):
             return self._pose.copy()
         # 2. deskew into the LiDAR frame at the end of the revolution
         period = self.spec.lidar_period
-        delta_lidar = self._T_bl_inv @ delta @ self._T_bl
+        motion = delta if self.deskew_with == "prior" else self._motion
+        delta_lidar = self._T_bl_inv @ motion @ self._T_bl
         points = deskew(points, np.clip(times / period, 0.0, 1.0), delta_lidar)
         t0 = self._tick("deskew", t0)
         # 3. features (base_link): corners, planars, semiplanes
@@ -207,8 +247,12 @@ class VineSlam(Frontend):
         keep = voxel_first(near, self.plane_voxel)
         planes = fit_semiplanes(near[keep], self.rng, rings=near_rings[keep])
         t0 = self._tick("semiplanes", t0)
-        # 4. predict
-        propagate(self.particles, delta, self.noise, self.rng)
+        # 4. predict; the fallback's share drawn anew each scan
+        fb = np.zeros(self.n, bool)
+        if fb_delta is not None and self.fallback_share > 0:
+            fb = self.rng.random(self.n) < self.fallback_share
+            propagate(self.particles, fb_delta, DEFAULT_NOISE[self.fallback_name], self.rng, fb)
+        propagate(self.particles, delta, self.noise, self.rng, ~fb)
         t0 = self._tick("predict", t0)
         # 5. weight
         if len(self.corners) + len(self.planars) > 0:
@@ -226,6 +270,7 @@ class VineSlam(Frontend):
             p.log_w -= p.log_w.max()
         t0 = self._tick("weight", t0)
         # 6. estimate
+        self.fallback_wins += bool(fb[int(np.argmax(self.particles.log_w))])
         pose = self.particles.mean() if self.estimate == "mean" else self.particles.best()
         # 7. resample
         if effective_sample_size(self.particles.weights) < self.resample_ess * self.n:
@@ -240,6 +285,7 @@ class VineSlam(Frontend):
         for s in planes:
             self.semiplanes.add(s.transformed(R, t))
         self._tick("map", t0)
+        self._motion = np.linalg.inv(self._pose) @ pose
         self._pose = pose
         return pose.copy()
 
@@ -248,6 +294,9 @@ class VineSlam(Frontend):
             "name": self.name,
             "prior": self.prior_name,
             "prior_config": self.prior.config(),
+            "fallback": self.fallback_name,
+            "fallback_share": self.fallback_share,
+            "deskew_with": self.deskew_with,
             "particles": self.n,
             "noise": dict(self.noise.__dict__),
             "sigma_point": self.sigma_point,

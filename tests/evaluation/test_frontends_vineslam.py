@@ -21,6 +21,10 @@ def test_registry_names_and_priors():
         fe = make_frontend(name)
         assert isinstance(fe, VineSlam) and fe.prior_name == prior
         assert fe.config()["prior"] == prior
+        # the LiDAR priors can fail outright: the wheels propose a share, the estimate deskews
+        lidar = prior != "wheel"
+        assert fe.config()["fallback"] == ("wheel" if lidar else None)
+        assert fe.config()["deskew_with"] == ("estimate" if lidar else "prior")
 
 
 def test_bad_and_missing_prior(monkeypatch):
@@ -31,6 +35,12 @@ def test_bad_and_missing_prior(monkeypatch):
         make_frontend("vineslam-lidar")
     with pytest.raises(ValueError, match="particles"):
         VineSlam(particles=0)
+    with pytest.raises(ValueError, match="fallback must be"):
+        VineSlam(fallback="gps")
+    with pytest.raises(ValueError, match="fallback_share"):
+        VineSlam(fallback_share=1.0)
+    with pytest.raises(ValueError, match="deskew_with"):
+        VineSlam(deskew_with="imu")
     with pytest.raises(RuntimeError, match="reset"):
         VineSlam().update({}, 0.0)
 

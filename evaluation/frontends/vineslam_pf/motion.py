@@ -60,23 +60,29 @@ class MotionNoise:
 
 
 def propagate(
-    particles: ParticleSet, delta: np.ndarray, noise: MotionNoise, rng: np.random.Generator
+    particles: ParticleSet,
+    delta: np.ndarray,
+    noise: MotionNoise,
+    rng: np.random.Generator,
+    index: np.ndarray | None = None,
 ) -> ParticleSet:
-    """Move every particle by ``delta`` (4x4 base_link(k-1)<-base_link(k)) and the motion
-    noise, in place; returns the same set. Weights are left unchanged."""
+    """Move every particle (or those at ``index``, an integer or boolean array) by ``delta``
+    (4x4 base_link(k-1)<-base_link(k)) and the motion noise, in place; returns the same set.
+    Weights are left unchanged."""
     delta = np.asarray(delta, dtype=float)
     if delta.shape != (4, 4) or not np.all(np.isfinite(delta)):
         raise MotionError(f"delta must be a finite 4x4 transform, got shape {delta.shape}")
-    n = len(particles)
+    sel = np.arange(len(particles)) if index is None else np.arange(len(particles))[index]
+    n = len(sel)
     s_t, s_r = noise.sigmas(delta)
     off = noise.off_plane_scale
     rho = rng.normal(0.0, 1.0, (n, 3)) * (s_t * np.array([1.0, 1.0, off]))  # body x, y, z
     phi = rng.normal(0.0, 1.0, (n, 3)) * (s_r * np.array([off, off, 1.0]))  # roll, pitch, yaw
     E = Rotation.from_rotvec(phi).as_matrix()
     # T_i delta [E | rho]: translation t + R (d + R_delta rho), rotation R R_delta E
-    R_d = delta[:3, :3]
-    particles.t = particles.t + np.einsum("nij,nj->ni", particles.R, delta[:3, 3] + rho @ R_d.T)
-    particles.R = particles.R @ R_d @ E
+    R_d, R = delta[:3, :3], particles.R[sel]
+    particles.t[sel] = particles.t[sel] + np.einsum("nij,nj->ni", R, delta[:3, 3] + rho @ R_d.T)
+    particles.R[sel] = R @ R_d @ E
     return particles
 
 

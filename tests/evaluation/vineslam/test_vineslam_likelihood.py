@@ -89,3 +89,42 @@ def test_filter_converges_from_a_spread(room_scan, lidar_extrinsic):
     assert start_err > 0.25
     assert err < 0.05, err
     assert angle < 1.0, angle
+
+
+def test_a_share_on_the_fallback_motion_holds_the_pose_when_the_prior_spins(
+    room_scan, lidar_extrinsic
+):
+    """The robot stands still; the prior reports a 10 deg turn per scan (a LiDAR odometry
+    failing). 80 % of the particles follow it, 20 % the fallback (no motion); after 10 scans
+    the weighted mean is still at the true pose (< 3 cm, < 1 deg): the map's likelihood picks
+    the fallback's particles every scan."""
+    rng = np.random.default_rng(5)
+    truth = _pose(0.5, -0.3, 0.0, 0.0, 0.0, math.radians(25.0))
+    corners, planars, planes = _observe(room_scan, lidar_extrinsic, truth, rng)
+    Rt, tt = truth[:3, :3], truth[:3, 3]
+    cmap, pmap, smap = FeatureVoxelMap("line"), FeatureVoxelMap("plane"), SemiplaneMap()
+    cmap.insert(corners @ Rt.T + tt)
+    pmap.insert(planars @ Rt.T + tt)
+    for s in planes:
+        smap.add(s.transformed(Rt, tt))
+    particles = ParticleSet.around(truth, 100)
+    spin = _pose(0.0, 0.0, 0.0, 0.0, 0.0, math.radians(10.0))
+    noise = MotionNoise()
+    for _ in range(10):
+        fb = rng.random(len(particles)) < 0.2
+        propagate(particles, np.eye(4), noise, rng, fb)
+        propagate(particles, spin, noise, rng, ~fb)
+        c, p, obs_planes = _observe(room_scan, lidar_extrinsic, truth, rng)
+        ref = particles.mean()
+        ll = point_log_likelihood(particles.R, particles.t, c, cmap, 0.08, 5.0)
+        ll += point_log_likelihood(particles.R, particles.t, p, pmap, 0.08, 20.0)
+        pairs = associate(obs_planes, smap, ref[:3, :3], ref[:3, 3])
+        ll += semiplane_log_likelihood(particles.R, particles.t, pairs, 0.005, 0.02)
+        particles.log_w = ll
+        assert fb[int(np.argmax(ll))]
+        estimate = particles.mean()
+        particles = particles.select(systematic_resample(particles.weights, rng))
+    err = np.linalg.norm(estimate[:3, 3] - tt)
+    angle = np.degrees(Rotation.from_matrix(estimate[:3, :3].T @ Rt).magnitude())
+    assert err < 0.03, err
+    assert angle < 1.0, angle

@@ -52,6 +52,15 @@ def test_off_plane_scale_zero_keeps_planar():
     assert rpy[:, 1].std() > 0.005  # in-plane noise is there
 
 
+def test_index_moves_only_those_particles():
+    p = ParticleSet.around(np.eye(4), 4)
+    some = np.array([True, False, True, False])
+    propagate(p, _delta(1.0, 0.0), MotionNoise(0, 0, 0, 0, 0, 0), np.random.default_rng(0), some)
+    propagate(p, _delta(0.0, 0.3), MotionNoise(0, 0, 0, 0, 0, 0), np.random.default_rng(0), ~some)
+    np.testing.assert_allclose(p.t[:, 0], [1.0, 0.0, 1.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(p.xyzrpy()[:, 5], [0.0, 0.3, 0.0, 0.3], atol=1e-12)
+
+
 def test_deskew_moves_points_to_the_scan_end():
     # sensor moving 0.1 m along x over the scan: a point seen at f = 0 at x = 5 is 4.9 m ahead
     # of the end pose
