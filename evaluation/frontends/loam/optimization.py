@@ -12,8 +12,9 @@ Keeping the floor out of step 2 matters here: the VLP-16's rings on the perfectl
 with the robot, and point matching on them pulls x and y towards "no motion".
 
 Each step is damped Gauss-Newton (LM, Marquardt's diagonal scaling) with Huber weights on the
-residual norms. Directions the correspondences do not constrain (eigenvalues of J^T W J below
-``degenerate_eigenvalue``) are not updated, LeGO-LOAM's degeneracy guard.
+residual norms. Directions the correspondences do not constrain (eigenvalues of the first
+iteration's J^T W J below ``degenerate_eigenvalue``, LeGO-LOAM's 10 for its odometry) are not
+updated in any iteration: ``degeneracy``, LeGO-LOAM's projection ``matP``.
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from slamgym.evaluation.frontends.loam import degeneracy
 
 TX, TY, TZ, ROLL, PITCH, YAW = range(6)
 PLANE_VARS = (ROLL, PITCH, TZ)
@@ -47,6 +50,11 @@ def _rot(roll: float, pitch: float, yaw: float):
     dRy = np.array([[-sp, 0, cp], [0, 0, 0], [-cp, 0, -sp]])
     dRz = np.array([[-sy, -cy, 0], [cy, -sy, 0], [0, 0, 0]])
     return Rz @ Ry @ Rx, (Rz @ Ry @ dRx, Rz @ dRy @ Rx, dRz @ Ry @ Rx)
+
+
+def rotation(roll: float, pitch: float, yaw: float):
+    """R = Rz(yaw) Ry(pitch) Rx(roll) and its derivatives (dR/droll, dR/dpitch, dR/dyaw)."""
+    return _rot(roll, pitch, yaw)
 
 
 def to_matrix(x: np.ndarray) -> np.ndarray:
@@ -101,21 +109,21 @@ def _lm(x0, free, residuals, iterations, huber_m, degenerate_eigenvalue):
 
     r, J = residuals(x)
     cost, w = cost_of(r)
+    proj = None
     for _ in range(iterations):
         Jf = J[:, :, free].reshape(-1, len(free))
         wr = np.repeat(w, r.shape[1])
         H = Jf.T @ (wr[:, None] * Jf)
         g = Jf.T @ (wr * r.reshape(-1))
-        evals, evecs = np.linalg.eigh(H)
-        keep = evals >= degenerate_eigenvalue
-        if not keep.any():
-            break
-        V, ev = evecs[:, keep], evals[keep]
-        g_kept = V.T @ g
+        if proj is None:
+            # LeGO-LOAM's degeneracy guard: the constrained directions of the first
+            # iteration's normal matrix; every step is projected onto them (matP)
+            proj = degeneracy.projection(H, degenerate_eigenvalue)
+            if proj.basis.shape[1] == 0:
+                break
         while True:
-            # damped step in the constrained eigen-directions only (LeGO-LOAM's degeneracy
-            # projection); in that basis Marquardt's scaling is (1 + lambda) per eigenvalue
-            step = -V @ (g_kept / (ev * (1.0 + lam)))
+            # Marquardt's damping, on the diagonal, then the projected step
+            step = proj.step(H + lam * np.diag(np.diag(H)), g)
             x_new = x.copy()
             x_new[free] += step
             r_new, J_new = residuals(x_new)
@@ -151,7 +159,7 @@ def solve_planes(
     d: np.ndarray,
     iterations: int = 5,
     huber_m: float = 0.05,
-    degenerate_eigenvalue: float = 1e-3,
+    degenerate_eigenvalue: float = degeneracy.ODOMETRY_THRESHOLD,
 ) -> np.ndarray:
     """Step 1: x with roll, pitch, tz refined so R p + t lies on the planes (n, d)."""
     p = _check(p, normal, d)
@@ -174,7 +182,7 @@ def solve_edges(
     direction: np.ndarray,
     iterations: int = 5,
     huber_m: float = 0.05,
-    degenerate_eigenvalue: float = 1e-3,
+    degenerate_eigenvalue: float = degeneracy.ODOMETRY_THRESHOLD,
 ) -> np.ndarray:
     """Step 2: x with tx, ty, yaw refined so R p + t lies on the lines (point, direction)."""
     p = _check(p, point, direction)
