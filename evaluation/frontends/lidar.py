@@ -24,9 +24,9 @@ Per scan (``update``), with the stage modules of ``slamgym.evaluation.frontends.
 The initial guess of T is the previous T (constant velocity).
 
 Defaults are LeGO-LOAM's for the VLP-16 (7 ground ring pairs, 10 deg, 60 deg segmentation,
-clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 flat threshold), except the edge
-threshold (1.0 m^2: range noise on a flat wall passes LeGO-LOAM's 0.1) and ``rounds``;
-docs/frontends.md has the measurements.
+clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 edge and flat thresholds, less-flat
+points voxelised at 0.2 m, degeneracy threshold 10), except ``rounds``; docs/frontends.md and
+docs/lego_loam.md have the measurements.
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ class LidarOdometry(Frontend):
         n_sharp: int = 2,
         n_less_sharp: int = 20,
         n_flat: int = 4,
-        edge_threshold: float = 1.0,
+        edge_threshold: float = 0.1,
         flat_threshold: float = 0.1,
         max_match_m: float = 1.0,
         rounds: int = 2,
@@ -127,6 +127,8 @@ class LidarOdometry(Frontend):
         self._motion = np.eye(4)  # last S(k-1) <- S(k)
         self.last_features: Features | None = None
         self.last_matches = (0, 0)  # (plane, edge) matches of the last registration
+        self.last_outliers = np.zeros((0, 3))
+        self.scans = 0  # scans processed since reset
 
     def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
         if self._integrator is None:
@@ -153,6 +155,7 @@ class LidarOdometry(Frontend):
             T = self.register(image, feats, self._prev, guess, deskew)
             final = T
         self._prev = self._map(image, feats, final, deskew)
+        self.scans += 1
         if T is None:
             return self._integrator.base_pose
         self._motion = T
@@ -164,6 +167,17 @@ class LidarOdometry(Frontend):
         if self.spec is not None:
             out["extrinsic_base_link_lidar"] = np.asarray(self.spec.extrinsics["lidar"]).tolist()
         return out
+
+    @property
+    def scan_pose(self) -> np.ndarray:
+        """odom_S <- S: the last scan's pose in the scan frame's odom (``integration``)."""
+        return self._integrator.pose.copy()
+
+    def last_clouds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The last scan's less-sharp, less-flat and outlier points (N, 3), deskewed to its
+        end, scan frame: what LeGO-LOAM's odometry hands its mapping."""
+        edges, surfaces = self._prev
+        return edges.points, surfaces.points, self.last_outliers
 
     # ------------------------------------------------------------------ stages
     def features(self, image: RangeImage) -> Features:
@@ -201,11 +215,13 @@ class LidarOdometry(Frontend):
         return image.xyz[rows, cols], image.fraction[cols], rows
 
     def _map(self, image, feats, T, deskew) -> tuple[RingCloud, RingCloud]:
-        """This scan's edge and floor maps, deskewed with its final motion, for the next scan."""
+        """This scan's edge and surface maps, deskewed with its final motion, for the next scan;
+        ``last_outliers`` the same for the outlier cloud (LeGO-LOAM's mapping uses all three)."""
         maps = []
-        for idx in (feats.less_sharp, feats.less_flat):
+        for idx in (feats.less_sharp, feats.less_flat, feats.outlier):
             xyz, frac, rows = self._points(image, idx)
             maps.append(RingCloud(deskew(xyz, frac, T), rows))
+        self.last_outliers = maps[2].points
         return maps[0], maps[1]
 
     def register(

@@ -13,7 +13,11 @@ the sharp ones included); the floor points of lowest curvature below ``flat_thre
 ``flat`` (up to ``n_flat``). A pick must be the extreme (highest or lowest curvature) of the
 candidates among its 5 ring neighbours on each side, so features do not bunch (LeGO-LOAM gets
 the same spacing with a sequential greedy loop that blocks each pick's neighbours).
-``less_flat`` is every considered floor point: the previous scan's planar map.
+``less_flat`` is, as in LeGO-LOAM, every considered point that is not an edge (floor and walls),
+thinned to one point per ``less_flat_voxel`` cube and ring: the previous scan's planar map and
+the mapping's surface cloud. ``outlier`` holds every ``ground_every``-th column of the returns
+segmentation dropped, on rings from ``outlier_min_ring`` up (LeGO-LOAM's outlier cloud, which
+its mapping adds to the surfaces).
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ class Features:
     flat: tuple[np.ndarray, np.ndarray]
     less_flat: tuple[np.ndarray, np.ndarray]
     curvature: np.ndarray
+    outlier: tuple[np.ndarray, np.ndarray] = (np.zeros(0, int), np.zeros(0, int))
 
 
 _NEIGHBOURS = 5  # each side, for curvature and for the spacing of picks
@@ -73,6 +78,8 @@ def extract_features(
     ground_every: int = 5,
     occlusion_m: float = 0.3,
     parallel_ratio: float = 0.02,
+    less_flat_voxel: float = 0.2,
+    outlier_min_ring: int = 8,
 ) -> Features:
     """Edge and planar features of one scan (``ground``, ``keep``: (R, C) bool masks)."""
     if ground.shape != image.shape or keep.shape != image.shape:
@@ -150,10 +157,22 @@ def extract_features(
 
     curvature = np.full(image.shape, np.nan)
     curvature[rows, cols] = curv
+    # less flat: every non-edge point, one per voxel and ring (the first in firing order)
+    rest = np.flatnonzero(label <= 0)
+    if len(rest) and less_flat_voxel > 0:
+        cell = np.floor(image.xyz[rows[rest], cols[rest]] / less_flat_voxel).astype(np.int64)
+        cell += 1 << 16  # one int64 key per (ring, voxel): +-6.5 km at 0.2 m
+        key = (rows[rest].astype(np.int64) << 51) | (cell[:, 0] << 34) | (cell[:, 1] << 17)
+        _, first = np.unique(key | cell[:, 2], return_index=True)
+        rest = rest[np.sort(first)]
+    dropped = image.valid & ~ground & ~keep
+    dropped[:outlier_min_ring] = False
+    dropped[:, cols_all % ground_every != 0] = False
     return Features(
         sharp=at(label == 2),
         less_sharp=at(label >= 1),
         flat=at(label == -1),
-        less_flat=at(is_ground),
+        less_flat=at(rest),
         curvature=curvature,
+        outlier=np.nonzero(dropped),
     )

@@ -40,9 +40,25 @@ def test_sharp_points_lie_on_vertical_edges(room, scene):
     assert len(feats.less_sharp[0]) > len(feats.sharp[0])
 
 
+def test_less_flat_is_every_non_edge_point_one_per_voxel_and_ring(room, scene):
+    im, ground, feats, world = scene
+    rows, cols = feats.less_flat
+    assert ground[feats.less_flat].any() and (~ground[feats.less_flat]).any()  # floor and walls
+    edge = set(zip(*feats.less_sharp))
+    assert not edge & set(zip(rows.tolist(), cols.tolist()))
+    cells = np.c_[rows, np.floor(im.xyz[rows, cols] / 0.2).astype(int)]
+    assert len(np.unique(cells, axis=0)) == len(rows)  # one per 0.2 m voxel and ring
+
+
+def test_outliers_are_dropped_returns_of_the_upper_rings(room, scene):
+    im, ground, feats, world = scene
+    rows, cols = feats.outlier
+    assert (rows >= 8).all() and (cols % 5 == 0).all() and not ground[feats.outlier].any()
+
+
 def test_flat_points_are_floor_and_spread_over_regions(room, scene):
     im, ground, feats, world = scene
-    assert ground[feats.flat].all() and ground[feats.less_flat].all()
+    assert ground[feats.flat].all()
     # ground is what the slope test accepts: a few wall-foot returns up to ~0.25 m (see
     # test_loam_ground), the rest on the floor
     z = np.abs(world[feats.flat][:, 2])
