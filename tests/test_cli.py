@@ -43,7 +43,7 @@ def test_bench_refuses_to_overwrite_results(tmp_path, capsys):
     assert (tmp_path / "results.json").read_text() == "[]"
 
 
-def test_frontend_sets_default_is_the_seven_systems_and_all_adds_the_variants():
+def test_frontend_sets_default_is_the_eight_systems_and_all_adds_the_variants():
     from slamgym.cli import build_parser
     from slamgym.evaluation.frontends import FRONTENDS
 
@@ -54,6 +54,7 @@ def test_frontend_sets_default_is_the_seven_systems_and_all_adds_the_variants():
         "kiss-icp",
         "lidar",
         "lidar-inertial",
+        "lego-loam",
         "vineslam",
         "kiss-slam",
         "slamgym-pgo",

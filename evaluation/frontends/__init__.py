@@ -37,6 +37,12 @@ def make_lidar_inertial(**kw) -> Frontend:
     return LidarInertialOdometry(**kw)
 
 
+def make_lego_loam(**kw) -> Frontend:
+    from slamgym.evaluation.frontends.lego_loam import LegoLoam
+
+    return LegoLoam(**kw)
+
+
 def make_kiss_slam(**kw) -> Frontend:
     from slamgym.evaluation.frontends.kiss_slam import KissSlamFrontend
 
@@ -77,6 +83,7 @@ FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "kiss-icp": make_kiss_icp,
     "lidar": make_lidar,
     "lidar-inertial": make_lidar_inertial,
+    "lego-loam": make_lego_loam,
     "kiss-slam": make_kiss_slam,
     "slamgym-pgo": make_slamgym_pgo,
     "vineslam": make_vineslam,
@@ -85,13 +92,14 @@ FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "vineslam-lidar-inertial": make_vineslam_lidar_inertial,
 }
 
-# The seven systems of the benchmark (docs/design.md), the bench's default; the vineslam-<prior>
+# The systems of the benchmark (docs/design.md), the bench's default; the vineslam-<prior>
 # variants are for the prior comparison and run only when named (or with "all").
 BENCHMARK_FRONTENDS = (
     "wheel",
     "kiss-icp",
     "lidar",
     "lidar-inertial",
+    "lego-loam",
     "vineslam",
     "kiss-slam",
     "slamgym-pgo",
@@ -113,6 +121,7 @@ __all__ = [
     "make_frontend",
     "make_kiss_icp",
     "make_kiss_slam",
+    "make_lego_loam",
     "make_lidar",
     "make_lidar_inertial",
     "make_slamgym_pgo",

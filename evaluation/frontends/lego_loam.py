@@ -1,0 +1,164 @@
+"""LeGO-LOAM (Shan and Englot, IROS 2018) as a whole system: the ``lego-loam`` front-end.
+
+Per scan (``update``):
+
+1. odometry: the ``lidar`` front-end (LeGO-LOAM's imageProjection and featureAssociation:
+   range image, ground, segmentation, features, two-step scan-to-scan LM) gives odom <- scan
+   and the scan's corner (less sharp), surface (less flat) and outlier clouds, deskewed to the
+   revolution's end;
+2. mapping, once ``mapping_interval`` s (LeGO-LOAM's 0.3 s) have passed since the last
+   (``lego.scan_to_map``, ``lego.local_map``, ``lego.keyframes``): the clouds voxelised (corners
+   0.2 m, surfaces + outliers 0.4 m); the pose predicted from the last mapped pose and the
+   odometry since; the local map of the keyframes within 50 m; 6-DOF scan-to-map
+   Gauss-Newton with the degeneracy projection (threshold 100); a keyframe into iSAM2 when 0.3 m
+   from the last; optionally an ICP loop closure (``lego.loop_closure``, off by default as in
+   LeGO-LOAM's ``loopClosureEnableFlag``);
+3. output (``lego.fusion``, LeGO-LOAM's transformFusion): the last mapped pose composed with the
+   odometry since it, at scan rate, reported for base_link.
+
+Frames: everything runs in the scan frame (the LiDAR origin with base_link's axes) as ``lidar``
+does; map = the scan frame at the first scan; the output is E (map <- scan) E^-1 with E the
+LiDAR's offset on base_link, so odom = base_link at the start.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.lego import loop_closure
+from slamgym.evaluation.frontends.lego.fusion import TransformFusion
+from slamgym.evaluation.frontends.lego.keyframes import Keyframe, KeyframeGraph
+from slamgym.evaluation.frontends.lego.local_map import SurroundingMap, voxel_down
+from slamgym.evaluation.frontends.lego.scan_to_map import register
+from slamgym.evaluation.frontends.lidar import LidarOdometry
+from slamgym.evaluation.frontends.lidar_inertial import LidarInertialOdometry
+
+_EPS = 1e-6  # s; scan times are sums of 0.1 s steps
+
+
+class LegoLoam(Frontend):
+    """LeGO-LOAM: ``lidar`` odometry plus mapping (see the module docstring).
+
+    Args (units): ``mapping_interval`` (s), ``keyframe_distance`` (m), ``map_radius`` (m),
+    ``corner_voxel``, ``surface_voxel`` (m), ``mapping_iterations``, ``degeneracy_threshold``
+    (mapping's eigenvalue threshold), ``loop_closure`` (bool), ``imu`` (the odometry is
+    ``lidar-inertial``), ``odometry_options``: keyword arguments of the odometry front-end.
+    """
+
+    name = "lego-loam"
+
+    def __init__(
+        self,
+        mapping_interval: float = 0.3,
+        keyframe_distance: float = 0.3,
+        map_radius: float = 50.0,
+        corner_voxel: float = 0.2,
+        surface_voxel: float = 0.4,
+        mapping_iterations: int = 10,
+        degeneracy_threshold: float = 100.0,
+        loop_closure: bool = False,
+        imu: bool = False,
+        odometry_options: dict[str, Any] | None = None,
+    ) -> None:
+        self.params = {
+            "mapping_interval": float(mapping_interval),
+            "keyframe_distance": float(keyframe_distance),
+            "map_radius": float(map_radius),
+            "corner_voxel": float(corner_voxel),
+            "surface_voxel": float(surface_voxel),
+            "mapping_iterations": int(mapping_iterations),
+            "degeneracy_threshold": float(degeneracy_threshold),
+            "loop_closure": bool(loop_closure),
+            "imu": bool(imu),
+        }
+        for key in ("keyframe_distance", "map_radius", "corner_voxel", "surface_voxel"):
+            if not self.params[key] > 0:
+                raise ValueError(f"{key} must be > 0, got {self.params[key]!r}")
+        if self.params["mapping_interval"] < 0 or self.params["mapping_iterations"] < 1:
+            raise ValueError(
+                f"mapping_interval must be >= 0 s and mapping_iterations >= 1, got "
+                f"{mapping_interval!r}, {mapping_iterations!r}"
+            )
+        self.odometry_options = dict(odometry_options or {})
+        odometry = LidarInertialOdometry if self.params["imu"] else LidarOdometry
+        self.odometry = odometry(**self.odometry_options)
+        self.spec: FrontendSpec | None = None
+
+    def reset(self, spec: FrontendSpec) -> None:
+        p = self.params
+        self.spec = spec
+        self.odometry.reset(spec)
+        self.E = np.eye(4)
+        self.E[:3, 3] = np.asarray(spec.extrinsics["lidar"], dtype=float)[:3, 3]
+        self.E_inv = np.linalg.inv(self.E)
+        self.keyframes = KeyframeGraph(p["keyframe_distance"])
+        self.local_map = SurroundingMap(
+            self.keyframes, p["map_radius"], corner_voxel=p["corner_voxel"],
+            surface_voxel=p["surface_voxel"],
+        )  # fmt: skip
+        self.fusion = TransformFusion()
+        self._last_mapping: float | None = None
+        self.last_registration = None
+        self.loop_closures: list[tuple[float, int, int]] = []  # (time, newest, old)
+        self._pose = np.eye(4)  # map <- scan, the latest output
+
+    def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
+        if self.spec is None:
+            raise RuntimeError(f"{type(self).__name__}.update() before reset(spec)")
+        odo = self.odometry
+        scans = odo.scans
+        odo.update(obs, time)
+        if odo.scans == scans:  # no scan in this observation (the reset one)
+            return self.E @ self._pose @ self.E_inv
+        odom_pose = odo.scan_pose
+        due = self._last_mapping is None or (
+            time - self._last_mapping >= self.params["mapping_interval"] - _EPS
+        )
+        if due:
+            self._map(odom_pose, time)
+        self._pose = self.fusion.fuse(odom_pose)
+        return self.E @ self._pose @ self.E_inv
+
+    def _map(self, odom_pose: np.ndarray, time: float) -> None:
+        """One mapOptimization step for the scan just odometered."""
+        p = self.params
+        self._last_mapping = time
+        edges, surfaces, outliers = self.odometry.last_clouds()
+        corners = voxel_down(edges, p["corner_voxel"])
+        surf = voxel_down(surfaces, p["surface_voxel"])
+        outliers = voxel_down(outliers, p["surface_voxel"])
+        surf_total = voxel_down(np.r_[surf, outliers], p["surface_voxel"])
+        predicted = self.fusion.fuse(odom_pose)  # transformAssociateToMap
+        pose = predicted
+        if len(self.keyframes):
+            local = self.local_map.build(predicted[:3, 3])
+            self.last_registration = register(
+                predicted, corners, surf_total, local, p["mapping_iterations"],
+                p["degeneracy_threshold"],
+            )  # fmt: skip
+            pose = self.last_registration.pose
+        frame = Keyframe(corners, surf, outliers, float(time))
+        if self.keyframes.consider(pose, frame):
+            pose = self.keyframes.poses[-1]
+            if p["loop_closure"]:
+                closure = loop_closure.close(self.keyframes, float(time))
+                if closure is not None:
+                    self.keyframes.add_loop(
+                        closure.newest, closure.candidate, closure.T, closure.fitness
+                    )
+                    self.local_map.poses_changed()
+                    self.loop_closures.append((float(time), closure.newest, closure.candidate))
+                    pose = self.keyframes.poses[-1]
+        self.fusion.mapped(pose, odom_pose)
+
+    def config(self) -> dict[str, Any]:
+        out = {"name": self.name, **self.params, "odometry": self.odometry.config()}
+        out["frame"] = "map = scan frame (base_link axes at the LiDAR origin) at the first scan"
+        return out
+
+    def keyframe_poses(self) -> np.ndarray:
+        """The optimised keyframe poses (K, 4, 4), odom <- base_link."""
+        return self.E @ self.keyframes.poses @ self.E_inv
