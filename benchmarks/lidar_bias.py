@@ -11,7 +11,7 @@ for each pair:
 * runs ``LidarOdometry.register`` from the true motion and records the estimated minus the true
   forward step (where the solver goes from the right answer);
 * runs the odometry as it runs (its own constant-velocity guess) over the whole drive and
-  reports reported / true distance on the straights.
+  reports reported / true forward distance on the straights.
 
 The per-match dx are tagged by ring, height in the scan frame and range, and summarised as
 weighted means (the LM's Huber weights at the true motion), so a group that moves with the
@@ -24,6 +24,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import pickle
+from dataclasses import replace
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -77,7 +80,9 @@ def implied_dx(fe, image, feats, prev, T):
     sp = constant_motion(xyz, frac, T)
     q = sp @ T[:3, :3].T + T[:3, 3]
     up = np.array([0.0, 0.0, 1.0])
-    m = match_edges(edges, q, fe.params["max_match_m"], up=up)
+    m = match_edges(
+        edges, q, fe.params["max_match_m"], up=up, max_spread=fe.params["edge_spread_m"]
+    )
     r = q[m.index] - m.point
     u = m.direction
     P = np.eye(3)[None] - u[:, :, None] * u[:, None, :]
@@ -114,12 +119,24 @@ def main(argv=None) -> dict:
     ap.add_argument("--steps", type=int, default=250)
     ap.add_argument("--profile", default="realistic")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--options", default="{}", help="lidar's keyword arguments, JSON")
+    ap.add_argument("--cache", default=None, help="pickle of the recorded drive (made if absent)")
     args = ap.parse_args(argv)
-    spec, seq = record(args.scenario, args.steps, args.profile)
+    if args.cache and Path(args.cache).exists():
+        spec, seq = pickle.loads(Path(args.cache).read_bytes())
+    else:
+        spec, seq = record(args.scenario, args.steps, args.profile)
+        if args.cache:
+            Path(args.cache).write_bytes(pickle.dumps((replace(spec, lidar_points=None), seq)))
+    if spec.lidar_points is None:  # not pickled: the env's conversion
+        env = gym.make(f"slamgym/{args.scenario}-v0", profile=args.profile)
+        env.reset(seed=0)
+        spec = replace(spec, lidar_points=FrontendSpec.from_env(env).lidar_points)
     motions = scan_motions(spec, seq)
     on = straights(spec, seq, motions)
 
-    fe = make_frontend("lidar")
+    options = json.loads(args.options)
+    fe = make_frontend("lidar", **options)
     fe.reset(spec)
     R_mount = spec.extrinsics["lidar"][:3, :3]
     prev, cols = None, {k: [] for k in ("dx", "ring", "z", "range", "w")}
@@ -142,17 +159,17 @@ def main(argv=None) -> dict:
     solver = np.array(solver).reshape(-1, 2)
 
     # the odometry as it runs
-    fe = make_frontend("lidar")
+    fe = make_frontend("lidar", **options)
     fe.reset(spec)
     est = [fe.update(obs, t) for obs, t, _ in seq]
-    E = np.eye(4)
-    E[:3, 3] = spec.extrinsics["lidar"][:3, 3]
-    est_steps = [np.linalg.inv(E @ a @ np.linalg.inv(E)) @ b for a, b in zip(est[:-1], est[1:])]
-    est_dx = np.array([0.0] + [np.linalg.norm(s[:3, 3]) for s in est_steps])
-    true_dx = np.linalg.norm(motions[:, :3, 3], axis=1)
+    # forward (base_link x) component of each step, estimated and true, on the straights
+    est_dx = np.array([0.0] + [(np.linalg.inv(a) @ b)[0, 3] for a, b in zip(est[:-1], est[1:])])
+    gts = [G for _, _, G in seq]
+    true_dx = np.array([0.0] + [(np.linalg.inv(a) @ b)[0, 3] for a, b in zip(gts[:-1], gts[1:])])
     report = {
         "scenario": args.scenario,
         "profile": args.profile,
+        "options": options,
         "pairs_on_straights": int(len(solver)),
         "edge_matches": int(len(c["dx"])),
         "mean_dx_mm_all": float(1e3 * np.sum(c["w"] * c["dx"]) / max(np.sum(c["w"]), 1e-12)),

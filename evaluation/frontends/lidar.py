@@ -25,7 +25,8 @@ The initial guess of T is the previous T (constant velocity).
 
 Defaults are LeGO-LOAM's for the VLP-16 (7 ground ring pairs, 10 deg, 60 deg segmentation,
 clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 edge and flat thresholds, less-flat
-points voxelised at 0.2 m, degeneracy threshold 10), except ``rounds``; docs/frontends.md and
+points voxelised at 0.2 m, degeneracy threshold 10), except ``rounds`` and the edge lines'
+spread test (``edge_spread_m``: the forward bias's cause); docs/frontends.md and
 docs/lego_loam.md have the measurements.
 """
 
@@ -62,7 +63,9 @@ class LidarOdometry(Frontend):
     Args (units): ``ground_ring_pairs``, ``ground_max_angle_deg``: ground extraction;
     ``segment_theta_deg``, ``min_cluster_points``: segmentation; ``regions``, ``n_sharp``,
     ``n_less_sharp``, ``n_flat``, ``edge_threshold``, ``flat_threshold`` (m^2): features;
-    ``max_match_m``: largest distance to a previous feature; ``rounds``: plane-then-edge
+    ``max_match_m``: largest distance to a previous feature; ``edge_spread_m``: largest
+    scatter of an edge line's points off its axis (None: any; ``association.match_edges``);
+    ``rounds``: plane-then-edge
     alternations; ``lm_iterations`` per step; ``huber_m``: residual scale of the robust
     weights; ``deskew``: constant-motion deskew on (off: every point as measured).
 
@@ -86,6 +89,7 @@ class LidarOdometry(Frontend):
         edge_threshold: float = 0.1,
         flat_threshold: float = 0.1,
         max_match_m: float = 1.0,
+        edge_spread_m: float | None = 0.03,
         rounds: int = 2,
         lm_iterations: int = 5,
         huber_m: float = 0.05,
@@ -103,6 +107,7 @@ class LidarOdometry(Frontend):
             "edge_threshold": float(edge_threshold),
             "flat_threshold": float(flat_threshold),
             "max_match_m": float(max_match_m),
+            "edge_spread_m": None if edge_spread_m is None else float(edge_spread_m),
             "rounds": int(rounds),
             "lm_iterations": int(lm_iterations),
             "huber_m": float(huber_m),
@@ -249,7 +254,9 @@ class LidarOdometry(Frontend):
             m = match_planes(planes, _transform(T, fp), p["max_match_m"])
             x = opt.solve_planes(x, fp[m.index], m.normal, m.d, **kw)
             T = opt.to_matrix(x)
-            e = match_edges(edges, _transform(T, sp), p["max_match_m"], up=up)
+            e = match_edges(
+                edges, _transform(T, sp), p["max_match_m"], up=up, max_spread=p["edge_spread_m"]
+            )
             x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)
         self.last_matches = (len(m.index), len(e.index))
         if len(m.index) < MIN_MATCHES:
@@ -257,6 +264,8 @@ class LidarOdometry(Frontend):
             # guess would keep turning roll and pitch at the last rate, without bound
             x[[opt.ROLL, opt.PITCH, opt.TZ]] = self._level_fallback(guess)
             T = opt.to_matrix(x)
-            e = match_edges(edges, _transform(T, sp), p["max_match_m"], up=up)
+            e = match_edges(
+                edges, _transform(T, sp), p["max_match_m"], up=up, max_spread=p["edge_spread_m"]
+            )
             x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)
         return opt.to_matrix(x)

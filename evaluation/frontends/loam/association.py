@@ -98,6 +98,7 @@ def match_edges(
     min_points: int = 3,
     min_vertical: float = 0.95,
     up: np.ndarray | None = None,
+    max_spread: float | None = None,
 ) -> EdgeMatches:
     """Edge-to-line matches for the query points ``q`` (N, 3), in the previous scan's frame.
 
@@ -108,7 +109,12 @@ def match_edges(
     axis). Only near-vertical edges (wall corners, pillar and box sides) cross the rings; a
     horizontal one (a beam, a wall's foot) is seen by one ring, whose point slides along it
     with the robot, and the neighbouring rings' points fitted with it make a wrong line: on a
-    Static lap such lines pulled the forward motion 1-2 % short.
+    Static lap such lines pulled the forward motion 1-2 % short. ``max_spread`` (m, None: off)
+    also drops a line whose points scatter more than that (standard deviation) off its axis:
+    the edge points of one vertical edge on neighbouring rings lie within a few centimetres of
+    each other, the crossings of a ring with a sloping or horizontal edge do not, and those
+    slide with the sensor (docs/lego_loam.md: 0.03 m took the pull at the true motion on a
+    Static straight from -0.8 % to -0.1 %).
     """
     empty = EdgeMatches(np.zeros(0, int), np.zeros((0, 3)), np.zeros((0, 3)))
     if len(edges) < 2 or len(q) == 0:
@@ -132,6 +138,8 @@ def match_edges(
     u = evecs[:, :, 2]
     up = np.array([0.0, 0.0, 1.0]) if up is None else np.asarray(up, dtype=np.float64)
     line = (evals[:, 1] < evals[:, 2] / 9.0) & (np.abs(u @ up) >= min_vertical)
+    if max_spread is not None:
+        line &= evals[:, 1] < max_spread**2
     return EdgeMatches(idx[ok][line], c[line], u[line])
 
 
