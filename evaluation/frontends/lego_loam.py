@@ -102,7 +102,7 @@ class LegoLoam(Frontend):
         self.fusion = TransformFusion()
         self._last_mapping: float | None = None
         self.last_registration = None
-        self.loop_closures: list[tuple[float, int, int]] = []  # (time, newest, old)
+        self._closures: list[tuple[int, int, np.ndarray]] = []  # (old, newest, old <- newest)
         self._pose = np.eye(4)  # map <- scan, the latest output
 
     def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
@@ -150,7 +150,8 @@ class LegoLoam(Frontend):
                         closure.newest, closure.candidate, closure.T, closure.fitness
                     )
                     self.local_map.poses_changed()
-                    self.loop_closures.append((float(time), closure.newest, closure.candidate))
+                    T_old_new = np.linalg.inv(closure.T)
+                    self._closures.append((closure.candidate, closure.newest, T_old_new))
                     pose = self.keyframes.poses[-1]
         self.fusion.mapped(pose, odom_pose)
 
@@ -158,6 +159,15 @@ class LegoLoam(Frontend):
         out = {"name": self.name, **self.params, "odometry": self.odometry.config()}
         out["frame"] = "map = scan frame (base_link axes at the LiDAR origin) at the first scan"
         return out
+
+    def loop_closures(self) -> list[tuple[float, float, np.ndarray]]:
+        """Accepted closures as (stamp_i, stamp_j, 4x4 base_link_i <- base_link_j), i the old
+        keyframe (the bench judges them against the ground truth after the run)."""
+        frames = self.keyframes.frames
+        return [
+            (frames[i].time, frames[j].time, self.E @ T @ self.E_inv)
+            for i, j, T in self._closures
+        ]
 
     def keyframe_poses(self) -> np.ndarray:
         """The optimised keyframe poses (K, 4, 4), odom <- base_link."""

@@ -56,3 +56,4 @@ def test_drive_through_the_room():
     assert np.linalg.norm(est[:3, 3] - truth[:3, 3]) < 0.02
     assert 5 <= len(fe.keyframes) <= 10
     assert fe.last_registration.updated and not fe.last_registration.degenerate
+    assert fe.loop_closures() == []  # off by default, as in LeGO-LOAM
