@@ -165,8 +165,7 @@ class LegoLoam(Frontend):
         keyframe (the bench judges them against the ground truth after the run)."""
         frames = self.keyframes.frames
         return [
-            (frames[i].time, frames[j].time, self.E @ T @ self.E_inv)
-            for i, j, T in self._closures
+            (frames[i].time, frames[j].time, self.E @ T @ self.E_inv) for i, j, T in self._closures
         ]
 
     def keyframe_poses(self) -> np.ndarray:

@@ -65,11 +65,12 @@ class LidarOdometry(Frontend):
     ``n_less_sharp``, ``n_flat``, ``edge_threshold``, ``flat_threshold`` (m^2): features;
     ``max_match_m``: largest distance to a previous feature; ``edge_spread_m``: largest
     scatter of an edge line's points off its axis (None: any; ``association.match_edges``);
-    ``rounds``: plane-then-edge
-    alternations; ``lm_iterations`` per step; ``huber_m``: residual scale of the robust
-    weights; ``deskew``: constant-motion deskew on (off: every point as measured).
+    ``rounds``: plane-then-edge alternations; ``lm_iterations`` per step; ``huber_m``:
+    residual scale of the robust weights; ``degeneracy_threshold``: eigenvalue below which a
+    direction is not updated (``loam.degeneracy``, LeGO-LOAM's 10); ``deskew``:
+    constant-motion deskew on (off: every point as measured).
 
-    Known limits: forward motion slightly short on straights, z drift from a small pitch bias
+    Known limits: z drift from a small pitch bias
     in turns, and no roll/pitch estimate while no level floor is in view (``lidar-inertial``
     has the gyro there); figures in docs/frontends.md.
     """
@@ -93,6 +94,7 @@ class LidarOdometry(Frontend):
         rounds: int = 2,
         lm_iterations: int = 5,
         huber_m: float = 0.05,
+        degeneracy_threshold: float = 10.0,
         deskew: bool = True,
     ) -> None:
         self.params = {
@@ -111,6 +113,7 @@ class LidarOdometry(Frontend):
             "rounds": int(rounds),
             "lm_iterations": int(lm_iterations),
             "huber_m": float(huber_m),
+            "degeneracy_threshold": float(degeneracy_threshold),
             "deskew": bool(deskew),
         }
         if self.params["rounds"] < 1 or self.params["lm_iterations"] < 1:
@@ -248,7 +251,11 @@ class LidarOdometry(Frontend):
         fp = deskew(flat_xyz, flat_frac, guess)
         up = self._integrator.pose[2, :3]  # odom's z in the previous scan frame (estimated)
         x = opt.from_matrix(guess)
-        kw = {"iterations": p["lm_iterations"], "huber_m": p["huber_m"]}
+        kw = {
+            "iterations": p["lm_iterations"],
+            "huber_m": p["huber_m"],
+            "degenerate_eigenvalue": p["degeneracy_threshold"],
+        }
         for _ in range(p["rounds"]):
             T = opt.to_matrix(x)
             m = match_planes(planes, _transform(T, fp), p["max_match_m"])

@@ -147,10 +147,22 @@ def test_static_15s_close_but_not_exact(static_run, name):
     error = np.linalg.norm(est[:3, 3] - truth[:3, 3])
     heading = _rot_deg(np.linalg.inv(truth[:3, :3]) @ est[:3, :3])
     print(f"\n{name}: {error:.3f} m over {distance:.1f} m, rotation error {heading:.2f} deg")
-    # measured: 0.15 m over 11.7 m (1.3 %: the start from rest, forward motion ~1 % short),
-    # rotation error (all axes) 0.63 deg; 2 cm range noise is on
+    # measured: 0.055 m over 11.6 m (both; 0.15 m before the edge lines' spread test, when
+    # forward motion was ~1 % short), rotation error (all axes) 0.24 deg; realistic profile
     assert 0.005 < error < 0.03 * distance
     assert heading < 1.0
+
+
+def test_static_straight_forward_distance(static_run):
+    """The forward distance ``lidar`` reports on the first straight, from step 30 (at speed) to
+    150, against the truth: the ring-crossing bias is gone (docs/lego_loam.md)."""
+    rows, _ = static_run
+    (e0, t0), (e1, t1) = (rows[30][0]["lidar"], rows[30][1]), (rows[150][0]["lidar"], rows[150][1])
+    est = (np.linalg.inv(e0) @ e1)[0, 3]
+    true = (np.linalg.inv(t0) @ t1)[0, 3]
+    print(f"\nlidar forward {est:.3f} m of {true:.3f} m ({100 * (est / true - 1):+.2f} %)")
+    assert true > 9.0
+    assert abs(est / true - 1.0) < 0.005  # measured +0.22 % (before the fix: ~-1 %)
 
 
 @pytest.mark.parametrize(("name", "expected_deg"), [("lidar", 1.0), ("lidar-inertial", 2.0)])
