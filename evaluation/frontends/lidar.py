@@ -226,10 +226,11 @@ class LidarOdometry(Frontend):
         """This scan's edge and surface maps, deskewed with its final motion, for the next scan;
         ``last_outliers`` the same for the outlier cloud (LeGO-LOAM's mapping uses all three)."""
         maps = []
-        for idx in (feats.less_sharp, feats.less_flat, feats.outlier):
+        for idx in (feats.less_sharp, feats.less_flat):
             xyz, frac, rows = self._points(image, idx)
             maps.append(RingCloud(deskew(xyz, frac, T), rows))
-        self.last_outliers = maps[2].points
+        xyz, frac, _ = self._points(image, feats.outlier)
+        self.last_outliers = deskew(xyz, frac, T)
         return maps[0], maps[1]
 
     def register(

@@ -57,3 +57,31 @@ def test_drive_through_the_room():
     assert 5 <= len(fe.keyframes) <= 10
     assert fe.last_registration.updated and not fe.last_registration.degenerate
     assert fe.loop_closures() == []  # off by default, as in LeGO-LOAM
+
+
+def test_loop_closure_option_runs_end_to_end(monkeypatch):
+    """With ``loop_closure=True`` (and LeGO-LOAM's 30 s gap shortened to 1 s so a short drive
+    revisits): a drive out and back closes on an early keyframe, the graph and the local map
+    take the correction, and the estimate stays on the truth."""
+    from slamgym.evaluation.frontends.lego import loop_closure
+
+    monkeypatch.setattr(loop_closure, "TIME_GAP", 1.0)
+    rng = np.random.default_rng(1)
+    fe = make_frontend("lego-loam", loop_closure=True)
+    fe.reset(room.SPEC)
+    fe.update(EMPTY, 0.0)
+    T0 = room.pose(-2.0, -1.0, yaw=0.3)
+    T = T0.copy()
+    out = room.body_motion((0.8, 0.0, 0.0, 0.0, 0.0, 0.0), 0.1)[0]
+    back = np.linalg.inv(out)
+    for k in range(40):
+        twist = (0.8 if k < 20 else -0.8, 0.0, 0.0, 0.0, 0.0, 0.0) if k else (0.0,) * 6
+        ranges, _ = room.scan(T, twist, noise=0.02, rng=rng)
+        est = fe.update({**EMPTY, "lidar": ranges}, 0.1 * (k + 1))
+        if k:
+            T = T @ (out if k < 20 else back)
+    truth = np.linalg.inv(T0) @ T
+    assert len(fe.loop_closures()) >= 1
+    stamp_i, stamp_j, T_ij = fe.loop_closures()[0]
+    assert stamp_i < stamp_j and T_ij.shape == (4, 4)
+    assert np.linalg.norm(est[:3, 3] - truth[:3, 3]) < 0.05

@@ -88,12 +88,15 @@ def _plane_residuals(x, p, n, d):
 def _edge_residuals(x, p, a, u):
     R, dR = _rot(x[ROLL], x[PITCH], x[YAW])
     q = p @ R.T + x[:3]
-    P = np.eye(3)[None] - u[:, :, None] * u[:, None, :]  # (N, 3, 3) projector off the line
-    r = np.einsum("nij,nj->ni", P, q - a)
+
+    def off_line(v):  # (I - u u^T) v per row, without forming the (N, 3, 3) projectors
+        return v - np.sum(v * u, axis=1)[:, None] * u
+
+    r = off_line(q - a)
     J = np.zeros((len(p), 3, 6))
-    J[:, :, :3] = P
+    J[:, :, :3] = np.eye(3)[None] - u[:, :, None] * u[:, None, :]
     for col, D in zip((ROLL, PITCH, YAW), dR):
-        J[:, :, col] = np.einsum("nij,nj->ni", P, p @ D.T)
+        J[:, :, col] = off_line(p @ D.T)
     return r, J
 
 
