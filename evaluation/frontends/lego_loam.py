@@ -11,8 +11,9 @@ Per scan (``update``):
    0.2 m, surfaces + outliers 0.4 m); the pose predicted from the last mapped pose and the
    odometry since; the local map of the keyframes within 50 m; 6-DOF scan-to-map
    Gauss-Newton with the degeneracy projection (threshold 100); a keyframe into iSAM2 when 0.3 m
-   from the last; optionally an ICP loop closure (``lego.loop_closure``, off by default as in
-   LeGO-LOAM's ``loopClosureEnableFlag``);
+   from the last; the IMU's roll and pitch blended in with LeGO-LOAM's weight 0.002
+   (``lego.attitude``); optionally an ICP loop closure (``lego.loop_closure``, off by default
+   as in LeGO-LOAM's ``loopClosureEnableFlag``);
 3. output (``lego.fusion``, LeGO-LOAM's transformFusion): the last mapped pose composed with the
    odometry since it, at scan rate, reported for base_link.
 
@@ -28,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
-from slamgym.evaluation.frontends.lego import loop_closure
+from slamgym.evaluation.frontends.lego import attitude, loop_closure
 from slamgym.evaluation.frontends.lego.fusion import TransformFusion
 from slamgym.evaluation.frontends.lego.keyframes import Keyframe, KeyframeGraph
 from slamgym.evaluation.frontends.lego.local_map import SurroundingMap, voxel_down
@@ -45,7 +46,8 @@ class LegoLoam(Frontend):
     Args (units): ``mapping_interval`` (s), ``keyframe_distance`` (m), ``map_radius`` (m),
     ``corner_voxel``, ``surface_voxel`` (m), ``mapping_iterations``, ``degeneracy_threshold``
     (mapping's eigenvalue threshold), ``loop_closure`` (bool), ``imu`` (the odometry is
-    ``lidar-inertial``), ``odometry_options``: keyword arguments of the odometry front-end.
+    ``lidar-inertial``), ``imu_attitude_weight`` (0: no IMU attitude blending),
+    ``odometry_options``: keyword arguments of the odometry front-end.
     """
 
     name = "lego-loam"
@@ -61,6 +63,7 @@ class LegoLoam(Frontend):
         degeneracy_threshold: float = 100.0,
         loop_closure: bool = False,
         imu: bool = False,
+        imu_attitude_weight: float = attitude.LEGO_WEIGHT,
         odometry_options: dict[str, Any] | None = None,
     ) -> None:
         self.params = {
@@ -73,10 +76,13 @@ class LegoLoam(Frontend):
             "degeneracy_threshold": float(degeneracy_threshold),
             "loop_closure": bool(loop_closure),
             "imu": bool(imu),
+            "imu_attitude_weight": float(imu_attitude_weight),
         }
         for key in ("keyframe_distance", "map_radius", "corner_voxel", "surface_voxel"):
             if not self.params[key] > 0:
                 raise ValueError(f"{key} must be > 0, got {self.params[key]!r}")
+        if not 0.0 <= self.params["imu_attitude_weight"] <= 1.0:
+            raise ValueError(f"imu_attitude_weight must be in [0, 1], got {imu_attitude_weight!r}")
         if self.params["mapping_interval"] < 0 or self.params["mapping_iterations"] < 1:
             raise ValueError(
                 f"mapping_interval must be >= 0 s and mapping_iterations >= 1, got "
@@ -104,6 +110,8 @@ class LegoLoam(Frontend):
         self.last_registration = None
         self._closures: list[tuple[int, int, np.ndarray]] = []  # (old, newest, old <- newest)
         self._pose = np.eye(4)  # map <- scan, the latest output
+        self._R_bi = np.asarray(spec.extrinsics.get("imu", np.eye(4)), dtype=float)[:3, :3]
+        self._up_map: np.ndarray | None = None  # gravity's up in the map frame (first scan)
 
     def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
         if self.spec is None:
@@ -118,12 +126,22 @@ class LegoLoam(Frontend):
             time - self._last_mapping >= self.params["mapping_interval"] - _EPS
         )
         if due:
-            self._map(odom_pose, time)
+            self._map(odom_pose, time, self._imu_up(obs))
         self._pose = self.fusion.fuse(odom_pose)
         return self.E @ self._pose @ self.E_inv
 
-    def _map(self, odom_pose: np.ndarray, time: float) -> None:
-        """One mapOptimization step for the scan just odometered."""
+    def _imu_up(self, obs: dict[str, Any]) -> np.ndarray | None:
+        """Gravity's up in this scan's frame from the IMU's last orientation (None: no IMU or
+        blending off)."""
+        if self.params["imu_attitude_weight"] <= 0 or "imu" not in obs:
+            return None
+        imu = np.asarray(obs["imu"], dtype=np.float64)
+        if imu.ndim != 2 or imu.shape[1] != 10 or not len(imu) or not np.any(imu[-1, 6:]):
+            return None
+        return attitude.up_in_scan(imu[-1, 6:10], self._R_bi)
+
+    def _map(self, odom_pose: np.ndarray, time: float, up: np.ndarray | None = None) -> None:
+        """One mapOptimization step for the scan just odometered (``up``: the IMU's)."""
         p = self.params
         self._last_mapping = time
         edges, surfaces, outliers = self.odometry.last_clouds()
@@ -140,6 +158,11 @@ class LegoLoam(Frontend):
                 p["degeneracy_threshold"],
             )  # fmt: skip
             pose = self.last_registration.pose
+            if up is not None and self._up_map is not None and self.last_registration.updated:
+                # transformUpdate: roll and pitch a little towards the IMU's
+                pose = attitude.blend(pose, up, self._up_map, p["imu_attitude_weight"])
+        if up is not None and self._up_map is None:
+            self._up_map = up  # the map frame is this (the first) scan's
         frame = Keyframe(corners, surf, outliers, float(time))
         if self.keyframes.consider(pose, frame):
             pose = self.keyframes.poses[-1]

@@ -85,3 +85,21 @@ def test_loop_closure_option_runs_end_to_end(monkeypatch):
     stamp_i, stamp_j, T_ij = fe.loop_closures()[0]
     assert stamp_i < stamp_j and T_ij.shape == (4, 4)
     assert np.linalg.norm(est[:3, 3] - truth[:3, 3]) < 0.05
+
+
+def test_imu_attitude_is_read_when_the_imu_reports_one():
+    """A level IMU orientation (w = 1) gives the map's up; all-zero samples (no estimate) and
+    ``imu_attitude_weight=0`` read none."""
+    imu = np.zeros((20, 10), np.float32)
+    imu[:, 6] = 1.0
+    ranges, _ = room.scan(room.pose(-2.0, -1.0, yaw=0.3))
+    fe = make_frontend("lego-loam")
+    fe.reset(room.SPEC)
+    fe.update({"lidar": ranges, "imu": imu}, 0.1)
+    np.testing.assert_allclose(fe._up_map, [0.0, 0.0, 1.0], atol=1e-12)
+    assert fe.config()["imu_attitude_weight"] == 0.002
+    for kw, samples in (({}, np.zeros((20, 10), np.float32)), ({"imu_attitude_weight": 0}, imu)):
+        fe = make_frontend("lego-loam", **kw)
+        fe.reset(room.SPEC)
+        fe.update({"lidar": ranges, "imu": samples}, 0.1)
+        assert fe._up_map is None
