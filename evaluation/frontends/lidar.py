@@ -24,9 +24,10 @@ Per scan (``update``), with the stage modules of ``slamgym.evaluation.frontends.
 The initial guess of T is the previous T (constant velocity).
 
 Defaults are LeGO-LOAM's for the VLP-16 (7 ground ring pairs, 10 deg, 60 deg segmentation,
-clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 flat threshold), except the edge
-threshold (1.0 m^2: range noise on a flat wall passes LeGO-LOAM's 0.1) and ``rounds``;
-docs/frontends.md has the measurements.
+clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 edge and flat thresholds, less-flat
+points voxelised at 0.2 m, degeneracy threshold 10), except ``rounds`` and the edge lines'
+spread test (``edge_spread_m``: the forward bias's cause); docs/frontends.md and
+docs/lego_loam.md have the measurements.
 """
 
 from __future__ import annotations
@@ -62,11 +63,14 @@ class LidarOdometry(Frontend):
     Args (units): ``ground_ring_pairs``, ``ground_max_angle_deg``: ground extraction;
     ``segment_theta_deg``, ``min_cluster_points``: segmentation; ``regions``, ``n_sharp``,
     ``n_less_sharp``, ``n_flat``, ``edge_threshold``, ``flat_threshold`` (m^2): features;
-    ``max_match_m``: largest distance to a previous feature; ``rounds``: plane-then-edge
-    alternations; ``lm_iterations`` per step; ``huber_m``: residual scale of the robust
-    weights; ``deskew``: constant-motion deskew on (off: every point as measured).
+    ``max_match_m``: largest distance to a previous feature; ``edge_spread_m``: largest
+    scatter of an edge line's points off its axis (None: any; ``association.match_edges``);
+    ``rounds``: plane-then-edge alternations; ``lm_iterations`` per step; ``huber_m``:
+    residual scale of the robust weights; ``degeneracy_threshold``: eigenvalue below which a
+    direction is not updated (``loam.degeneracy``, LeGO-LOAM's 10); ``deskew``:
+    constant-motion deskew on (off: every point as measured).
 
-    Known limits: forward motion slightly short on straights, z drift from a small pitch bias
+    Known limits: z drift from a small pitch bias
     in turns, and no roll/pitch estimate while no level floor is in view (``lidar-inertial``
     has the gyro there); figures in docs/frontends.md.
     """
@@ -83,12 +87,14 @@ class LidarOdometry(Frontend):
         n_sharp: int = 2,
         n_less_sharp: int = 20,
         n_flat: int = 4,
-        edge_threshold: float = 1.0,
+        edge_threshold: float = 0.1,
         flat_threshold: float = 0.1,
         max_match_m: float = 1.0,
+        edge_spread_m: float | None = 0.03,
         rounds: int = 2,
         lm_iterations: int = 5,
         huber_m: float = 0.05,
+        degeneracy_threshold: float = 10.0,
         deskew: bool = True,
     ) -> None:
         self.params = {
@@ -103,9 +109,11 @@ class LidarOdometry(Frontend):
             "edge_threshold": float(edge_threshold),
             "flat_threshold": float(flat_threshold),
             "max_match_m": float(max_match_m),
+            "edge_spread_m": None if edge_spread_m is None else float(edge_spread_m),
             "rounds": int(rounds),
             "lm_iterations": int(lm_iterations),
             "huber_m": float(huber_m),
+            "degeneracy_threshold": float(degeneracy_threshold),
             "deskew": bool(deskew),
         }
         if self.params["rounds"] < 1 or self.params["lm_iterations"] < 1:
@@ -127,6 +135,8 @@ class LidarOdometry(Frontend):
         self._motion = np.eye(4)  # last S(k-1) <- S(k)
         self.last_features: Features | None = None
         self.last_matches = (0, 0)  # (plane, edge) matches of the last registration
+        self.last_outliers = np.zeros((0, 3))
+        self.scans = 0  # scans processed since reset
 
     def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
         if self._integrator is None:
@@ -153,6 +163,7 @@ class LidarOdometry(Frontend):
             T = self.register(image, feats, self._prev, guess, deskew)
             final = T
         self._prev = self._map(image, feats, final, deskew)
+        self.scans += 1
         if T is None:
             return self._integrator.base_pose
         self._motion = T
@@ -164,6 +175,17 @@ class LidarOdometry(Frontend):
         if self.spec is not None:
             out["extrinsic_base_link_lidar"] = np.asarray(self.spec.extrinsics["lidar"]).tolist()
         return out
+
+    @property
+    def scan_pose(self) -> np.ndarray:
+        """odom_S <- S: the last scan's pose in the scan frame's odom (``integration``)."""
+        return self._integrator.pose.copy()
+
+    def last_clouds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The last scan's less-sharp, less-flat and outlier points (N, 3), deskewed to its
+        end, scan frame: what LeGO-LOAM's odometry hands its mapping."""
+        edges, surfaces = self._prev
+        return edges.points, surfaces.points, self.last_outliers
 
     # ------------------------------------------------------------------ stages
     def features(self, image: RangeImage) -> Features:
@@ -201,11 +223,14 @@ class LidarOdometry(Frontend):
         return image.xyz[rows, cols], image.fraction[cols], rows
 
     def _map(self, image, feats, T, deskew) -> tuple[RingCloud, RingCloud]:
-        """This scan's edge and floor maps, deskewed with its final motion, for the next scan."""
+        """This scan's edge and surface maps, deskewed with its final motion, for the next scan;
+        ``last_outliers`` the same for the outlier cloud (LeGO-LOAM's mapping uses all three)."""
         maps = []
         for idx in (feats.less_sharp, feats.less_flat):
             xyz, frac, rows = self._points(image, idx)
             maps.append(RingCloud(deskew(xyz, frac, T), rows))
+        xyz, frac, _ = self._points(image, feats.outlier)
+        self.last_outliers = deskew(xyz, frac, T)
         return maps[0], maps[1]
 
     def register(
@@ -227,13 +252,19 @@ class LidarOdometry(Frontend):
         fp = deskew(flat_xyz, flat_frac, guess)
         up = self._integrator.pose[2, :3]  # odom's z in the previous scan frame (estimated)
         x = opt.from_matrix(guess)
-        kw = {"iterations": p["lm_iterations"], "huber_m": p["huber_m"]}
+        kw = {
+            "iterations": p["lm_iterations"],
+            "huber_m": p["huber_m"],
+            "degenerate_eigenvalue": p["degeneracy_threshold"],
+        }
         for _ in range(p["rounds"]):
             T = opt.to_matrix(x)
             m = match_planes(planes, _transform(T, fp), p["max_match_m"])
             x = opt.solve_planes(x, fp[m.index], m.normal, m.d, **kw)
             T = opt.to_matrix(x)
-            e = match_edges(edges, _transform(T, sp), p["max_match_m"], up=up)
+            e = match_edges(
+                edges, _transform(T, sp), p["max_match_m"], up=up, max_spread=p["edge_spread_m"]
+            )
             x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)
         self.last_matches = (len(m.index), len(e.index))
         if len(m.index) < MIN_MATCHES:
@@ -241,6 +272,8 @@ class LidarOdometry(Frontend):
             # guess would keep turning roll and pitch at the last rate, without bound
             x[[opt.ROLL, opt.PITCH, opt.TZ]] = self._level_fallback(guess)
             T = opt.to_matrix(x)
-            e = match_edges(edges, _transform(T, sp), p["max_match_m"], up=up)
+            e = match_edges(
+                edges, _transform(T, sp), p["max_match_m"], up=up, max_spread=p["edge_spread_m"]
+            )
             x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)
         return opt.to_matrix(x)
