@@ -189,8 +189,11 @@ def test_corridor_start_stall_and_its_cure(profile):
     """SymmetricCorridor's first 4 s from rest. Ideal profile: plain KISS-ICP locks onto the
     floor rings that move with the robot and reports far too little motion; the encoders' guess
     with the floor cropped follows the robot. Realistic profile: the far, grazing floor echoes
-    drop out and plain KISS-ICP stalls far less."""
-    env = gym.make("slamgym/SymmetricCorridor-v0", max_episode_steps=40, profile=profile)
+    drop out and the floor is uneven, and plain KISS-ICP barely stalls."""
+    # the fixed run: the stall depends on where the robot starts in the corridor
+    env = gym.make(
+        "slamgym/SymmetricCorridor-v0", max_episode_steps=40, profile=profile, variation="none"
+    )
     obs, info = env.reset(seed=0)
     spec = FrontendSpec.from_env(env)
     driver = RouteFollower(env.unwrapped)
@@ -212,7 +215,9 @@ def test_corridor_start_stall_and_its_cure(profile):
     if profile == "ideal":
         assert reported["plain"] < 0.5 * driven  # measured 0.28 m
     else:
-        assert 0.5 * driven < reported["plain"] < 0.9 * driven  # measured 2.21 m
+        # measured 2.75 m (95 %): on the uneven floor the rings no longer slide along with the
+        # robot (2.21 m on the level floor before it)
+        assert reported["plain"] > 0.5 * driven
     assert abs(reported["cured"] - driven) < 0.1 * driven  # measured 2.74 m (ideal)
 
 

@@ -12,6 +12,7 @@ from slamgym.agents import RouteFollower
 from slamgym.evaluation import SlamEvaluation
 from slamgym.evaluation.frontends import FrontendSpec, make_frontend
 from slamgym.evaluation.wrappers import judge_closures
+from slamgym.realism import Realism
 
 
 def test_registry_config_and_bad_arguments():
@@ -56,7 +57,10 @@ def test_judge_closures_against_ground_truth():
 def test_static_episode_scores_closures():
     """Static-v0, the first 15 s (~9 m): runs in the wrapper, output first equals its odometry's,
     the record carries the closure counts."""
-    env = gym.make("slamgym/Static-v0", laps=0.1, max_episode_steps=150)
+    # a level floor (the realistic profile without its uneven floor): what the floor-level
+    # constraint assumes; on the uneven floor it holds z to the floor's relief, ~3 cm here
+    level = Realism.realistic().without("floor")
+    env = gym.make("slamgym/Static-v0", laps=0.1, max_episode_steps=150, profile=level)
     fes = {
         "slamgym-pgo": make_frontend(
             "slamgym-pgo",

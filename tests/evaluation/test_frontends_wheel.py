@@ -84,7 +84,8 @@ def _relative(T0, T):
 
 
 def test_static_flat_floor_tracks_ground_truth():
-    env = gym.make("slamgym/Static-v0", profile="ideal")  # the nominal tyres: the model itself
+    # the nominal tyres and the fixed run's driver: the model itself
+    env = gym.make("slamgym/Static-v0", profile="ideal", variation="none")
     obs, info = env.reset(seed=0)
     driver = RouteFollower(env.unwrapped)
     odo = make_frontend("wheel")

@@ -21,7 +21,9 @@ ENV = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
 
 
 def _records(out: Path, frontend: str) -> list[dict]:
-    return [r for r in json.loads((out / "results.json").read_text()) if r["frontend"] == frontend]
+    records = json.loads((out / "results.json").read_text())
+    # the per-seed records (the statistics over seeds follow them, with a "kind")
+    return [r for r in records if "kind" not in r and r["frontend"] == frontend]
 
 
 def test_the_readme_shows_the_example_file_as_it_is():
