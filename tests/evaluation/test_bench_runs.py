@@ -94,7 +94,9 @@ def test_a_killed_bench_resumes_to_the_tables_of_an_uninterrupted_one(tmp_path):
 
 def test_ctrl_c_stops_the_workers_and_says_how_to_resume(tmp_path):
     out = tmp_path / "out"
-    options = ["--scenarios", "Static", "--seeds", "0,1", "--laps", "0.05", "--frontends", "wheel"]
+    # runs long enough (~30 s each) that the interrupt always lands in flight: with 0.05 laps a
+    # fast machine could finish both before the first progress line was read
+    options = ["--scenarios", "Static", "--seeds", "0,1", "--laps", "0.3", "--frontends", "wheel"]
     proc, err_file = _start(out, *options, "--workers", "2")
 
     def simulating():  # both workers are up and the grid's progress line has moved
@@ -106,7 +108,7 @@ def test_ctrl_c_stops_the_workers_and_says_how_to_resume(tmp_path):
     assert proc.wait(timeout=30) == 130
     err = err_file.read_text()
     command = (
-        "slamgym bench --scenarios Static --frontends wheel --laps 0.05 --seeds 0,1 "
+        "slamgym bench --scenarios Static --frontends wheel --laps 0.3 --seeds 0,1 "
         f"--profile realistic --out {out} --workers 2 --resume"
     )
     assert f"resume with:\n  {command}\n" in err
