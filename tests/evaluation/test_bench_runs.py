@@ -26,9 +26,20 @@ def _start(out: Path, *options: str) -> tuple[subprocess.Popen, Path]:
     err = out.with_name(out.name + ".err")
     with err.open("w") as f:
         proc = subprocess.Popen(
-            command, start_new_session=True, env=env, stdout=subprocess.DEVNULL, stderr=f
+            command,
+            start_new_session=True,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=f,
+            preexec_fn=_interruptible,
         )
     return proc, err
+
+
+def _interruptible() -> None:
+    """Ctrl-C live in the child, as in a terminal: a test run started in the background by a
+    non-interactive shell inherits SIGINT ignored, and Python then keeps it ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def _wait_for(condition, proc: subprocess.Popen, err: Path, what: str) -> None:
@@ -94,8 +105,6 @@ def test_a_killed_bench_resumes_to_the_tables_of_an_uninterrupted_one(tmp_path):
 
 def test_ctrl_c_stops_the_workers_and_says_how_to_resume(tmp_path):
     out = tmp_path / "out"
-    # runs long enough (~30 s each) that the interrupt always lands in flight: with 0.05 laps a
-    # fast machine could finish both before the first progress line was read
     options = ["--scenarios", "Static", "--seeds", "0,1", "--laps", "0.3", "--frontends", "wheel"]
     proc, err_file = _start(out, *options, "--workers", "2")
 
