@@ -113,8 +113,9 @@ class NavigateEnv(gym.Env):
     None), ``pose_source`` ("ground_truth" | "slam"),
     ``frontend`` (registry name, "wheel"), ``progress_weight``, ``time_penalty``,
     ``goal_reward``, ``collision_penalty``, ``profile`` (``"realistic"`` | ``"ideal"`` | a
-    :class:`~slamgym.realism.Realism`: each episode's robot gets its own tyres, and with
-    ``pose_source="slam"`` its own LiDAR and IMU errors; the laser scan itself is nominal),
+    :class:`~slamgym.realism.Realism`: each episode's robot gets its own tyres on the hall's
+    uneven floor, and with ``pose_source="slam"`` its own LiDAR and IMU errors; the laser scan
+    itself is nominal, cast against the same floor),
     ``variation`` (``"seeded"``: the people start anywhere on their loops and walk at 0.93 …
     1.07 × 0.8 m/s, see SlamEnv; ``"none"``: the scenario's walks; ``episode_draws``).
 
