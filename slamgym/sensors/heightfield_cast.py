@@ -57,6 +57,7 @@ class HeightFields:
             heights.append(z)
             offset += len(z)
         self._heights = np.concatenate(heights) if heights else np.zeros(0)
+        self._scratch = None  # the normals and faces cast_distances does not return
 
     def __len__(self) -> int:
         return len(self.geom_ids)
@@ -72,9 +73,11 @@ class HeightFields:
         """As :meth:`cast`, distances only."""
         if len(self):
             n = t.size
+            if self._scratch is None or len(self._scratch[1]) != n:  # reused: a hot path
+                self._scratch = (np.empty((n, 3), np.float32), np.empty(n, np.int64))
             _cast(
-                rays.reshape(-1, 6), t.reshape(-1), np.empty((n, 3), np.float32),
-                np.empty(n, np.int64), 0, self._params, self._shape, self._adr, self._heights,
+                rays.reshape(-1, 6), t.reshape(-1), *self._scratch, 0, self._params,
+                self._shape, self._adr, self._heights,
             )  # fmt: skip
 
 
