@@ -84,7 +84,7 @@ class SensorRig:
         imu = np.zeros((C.SUBSTEPS, 10))
         imu[:, 6:10] = d.sensordata[sim.quat]
         ranges = np.zeros((C.LIDAR_RINGS, C.LIDAR_COLUMNS), np.float32)
-        return self.observe(imu, ranges, [], rng), []
+        return self.observe(imu, ranges, [], rng, np.zeros(ranges.shape, np.uint8)), []
 
     def step(self, rng: np.random.Generator) -> tuple[dict, list, np.ndarray]:
         """Step the sim one LiDAR revolution under its current motor commands. Returns the
@@ -109,7 +109,10 @@ class SensorRig:
             self._poses[k + 1] = sim.base_pose()
             self.lidar.cast_dynamic(d, k, self._poses[k], self._poses[k + 1])
         ranges = self.lidar.end_scan(self._poses, rng)
-        return self.observe(self._imu_buf, ranges, frames, rng), frames, self._poses
+        unit = self.lidar.unit
+        reflectivity = None if unit is None else unit.reflectivity
+        obs = self.observe(self._imu_buf, ranges, frames, rng, reflectivity)
+        return obs, frames, self._poses
 
     @property
     def substep_poses(self) -> np.ndarray:
@@ -117,7 +120,11 @@ class SensorRig:
         (a copy)."""
         return self._poses.copy()
 
-    def observe(self, imu: np.ndarray, ranges: np.ndarray, frames: list, rng) -> dict:
+    def observe(
+        self, imu: np.ndarray, ranges: np.ndarray, frames: list, rng, reflectivity=None
+    ) -> dict:
+        """The observation dict; ``reflectivity``: the scan's ``lidar_intensity`` (required
+        when the rig reports it)."""
         d = self.sim.data
         obs = {
             "lidar": ranges,
@@ -125,10 +132,8 @@ class SensorRig:
             "wheels": self.encoders.read(d.qpos[self.sim.wheel_qpos]),
         }
         if self.intensity:
-            unit = self.lidar.unit
-            reflectivity = None if unit is None else unit.reflectivity
-            if reflectivity is None or reflectivity.shape != ranges.shape or not ranges.any():
-                reflectivity = np.zeros(ranges.shape, np.uint8)  # no scan yet
+            if reflectivity is None or reflectivity.shape != ranges.shape:
+                raise ValueError("this rig reports lidar_intensity: pass the scan's reflectivity")
             obs["lidar_intensity"] = reflectivity
         if self.camera is not None:
             if frames:
