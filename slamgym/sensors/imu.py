@@ -21,8 +21,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from slamgym.transforms import quat_multiply
-
 GRAVITY = 9.81
 _DEG = math.pi / 180.0
 
@@ -135,16 +133,28 @@ class Imu:
             out[6:10] = self._quat
 
     def _integrate(self, gyro: np.ndarray, accel: np.ndarray) -> None:
-        omega = gyro
-        norm_a = np.linalg.norm(accel)
-        if self.config.orientation_gain > 0 and abs(norm_a - GRAVITY) < 0.5:
+        # Scalar float math: on 3-vectors numpy's per-call overhead is most of the cost
+        # (20 samples per LiDAR step), and the arithmetic is the same.
+        gx, gy, gz = gyro.tolist()
+        ax, ay, az = accel.tolist()
+        gain = self.config.orientation_gain
+        norm_a = math.sqrt(ax * ax + ay * ay + az * az)
+        w, x, y, z = self._quat.tolist()
+        if gain > 0 and abs(norm_a - GRAVITY) < 0.5:
             # Mahony-style correction: rotate the estimated "up" toward the measured one.
-            w, x, y, z = self._quat
-            up_est = np.array([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
-            omega = omega + self.config.orientation_gain * np.cross(accel / norm_a, up_est)
-        angle = np.linalg.norm(omega) * self.dt
-        if angle > 0:
-            axis = omega / np.linalg.norm(omega)
-            dq = np.concatenate(([math.cos(angle / 2)], axis * math.sin(angle / 2)))
-            q = quat_multiply(self._quat, dq)
-            self._quat = q / np.linalg.norm(q)
+            ux, uy, uz = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
+            bx, by, bz = ax / norm_a, ay / norm_a, az / norm_a
+            gx += gain * (by * uz - bz * uy)
+            gy += gain * (bz * ux - bx * uz)
+            gz += gain * (bx * uy - by * ux)
+        rate = math.sqrt(gx * gx + gy * gy + gz * gz)
+        if rate > 0:
+            half = rate * self.dt / 2
+            s = math.sin(half)
+            bw, bx, by, bz = math.cos(half), gx / rate * s, gy / rate * s, gz / rate * s
+            qw = w * bw - x * bx - y * by - z * bz
+            qx = w * bx + x * bw + y * bz - z * by
+            qy = w * by - x * bz + y * bw + z * bx
+            qz = w * bz + x * by - y * bx + z * bw
+            n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
+            self._quat = np.array((qw / n, qx / n, qy / n, qz / n))
