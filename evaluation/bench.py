@@ -285,6 +285,10 @@ def _versions() -> dict:
 
 
 def _cell(r: dict | None, with_ate: bool) -> str:
+    from slamgym.evaluation.wrappers import FAILED
+
+    if r is not None and (r.get("error") or "").startswith(FAILED):
+        return "failed"
     if r is None or r.get("rte_pct") is None or not math.isfinite(r["rte_pct"]):
         return "–"
     parts = [f"{r['ate_m']:.3f}"] if with_ate else []
@@ -365,7 +369,9 @@ def markdown_tables(records: list[dict], config: BenchConfig) -> str:
         + [
             [fe]
             + [
-                f"{r['loop_closures']} ({r['false_closures']} false)"
+                "–"
+                if r.get("loop_closures") is None
+                else f"{r['loop_closures']} ({r['false_closures']} false)"
                 for r in records
                 if r["frontend"] == fe and r["delta_m"] == DELTAS[0]
             ]

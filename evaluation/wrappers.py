@@ -16,10 +16,16 @@ entry point of ``slamgym.frontends`` or ``package.module:factory``.
 Front-ends see ``obs`` and the sim time only, never ``info``: ground truth stays with the
 wrapper, which records it beside each estimate and hands both to
 :func:`slamgym.evaluation.metrics.evaluate` when the episode terminates or is truncated.
+
+A front-end whose ``update`` raises has failed: it is logged with its traceback, not called
+again, and scored as failed (no figures, ``error`` says when and why); its trajectory up to the
+failure is kept. The other front-ends and the simulation go on, so one system's crash does not
+cost a long run of the others.
 """
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Iterable, Mapping
 
@@ -30,10 +36,13 @@ from slamgym.evaluation.metrics import evaluate
 from slamgym.frontend import FrontendSpec
 from slamgym.trajectory import Trajectory
 
+log = logging.getLogger(__name__)
+
 RESULT_FIELDS = ("ate_m", "rte_pct", "rre_deg_per_m", "coverage", "distance_m", "n_poses")
 # a loop closure is false if its relative pose is off the ground truth's by more than this
 FALSE_CLOSURE_M = 0.5
 FALSE_CLOSURE_DEG = 5.0
+FAILED = "front-end failed"  # how a failed front-end's ``error`` begins
 
 
 def judge_closures(stamps, gt_poses, closures) -> list[bool]:
@@ -77,7 +86,8 @@ class SlamEvaluation(gym.Wrapper):
     ``ate_m, rte_pct, rre_deg_per_m, coverage, distance_m, n_poses`` (Δ = ``delta_m``) and
     ``seconds_per_scan`` (the front-end's mean update time); for front-ends with a
     ``loop_closures()`` method, ``loop_closures`` (accepted) and ``false_closures`` (judged
-    against ground truth by :func:`judge_closures`), else None."""
+    against ground truth by :func:`judge_closures`), else None. A front-end that raised has
+    NaN figures and ``error`` = "front-end failed at t = ... s: ..." (see the module's notes)."""
 
     def __init__(
         self, env: gym.Env, frontends: Mapping | Iterable[str] | str, delta_m: float = 10.0
@@ -93,6 +103,7 @@ class SlamEvaluation(gym.Wrapper):
         self._gt: list[np.ndarray] = []
         self._est: dict[str, list[np.ndarray]] = {}
         self._seconds: dict[str, float] = {}
+        self._failed: dict[str, str] = {}  # name -> why, for front-ends whose update raised
         self.results: dict[str, dict] = {}
 
     def reset(self, **kwargs):
@@ -103,6 +114,7 @@ class SlamEvaluation(gym.Wrapper):
         self._stamps, self._gt = [], []
         self._est = {name: [] for name in self.frontends}
         self._seconds = dict.fromkeys(self.frontends, 0.0)
+        self._failed = {}
         self.results = {}
         self._record(obs, info)
         return obs, info
@@ -120,36 +132,61 @@ class SlamEvaluation(gym.Wrapper):
         self._stamps.append(t)
         self._gt.append(np.asarray(info["ground_truth"]["pose"], dtype=float).copy())
         for name, frontend in self.frontends.items():
+            if name in self._failed:
+                continue
             start = time.perf_counter()
-            estimate = frontend.update(obs, t)
-            self._seconds[name] += time.perf_counter() - start
-            self._est[name].append(np.asarray(estimate, dtype=float).copy())
+            try:
+                estimate = np.asarray(frontend.update(obs, t), dtype=float)
+                if estimate.shape != (4, 4) or not np.all(np.isfinite(estimate)):
+                    what = "non-finite" if estimate.shape == (4, 4) else f"shape {estimate.shape}"
+                    raise ValueError(f"update() returned a {what} pose; expected a finite 4x4")
+            except Exception as exc:  # a failed system is a result; Ctrl-C still stops the run
+                self._failed[name] = f"{FAILED} at t = {t:.2f} s: {type(exc).__name__}: {exc}"
+                log.error("%s; it is scored as failed, the others go on", self._failed[name],
+                          exc_info=True)  # fmt: skip
+                continue
+            finally:
+                self._seconds[name] += time.perf_counter() - start
+            self._est[name].append(estimate.copy())
 
     def trajectories(self) -> tuple[Trajectory, dict[str, Trajectory]]:
-        """Ground truth (world<-base_link) and every estimate (odom<-base_link) so far."""
+        """Ground truth (world<-base_link) and every estimate (odom<-base_link) so far; a
+        failed front-end's up to its failure (none if it failed on its first update)."""
         stamps = np.asarray(self._stamps)
         gt = Trajectory(stamps, np.asarray(self._gt))
-        return gt, {name: Trajectory(stamps, np.asarray(p)) for name, p in self._est.items()}
+        return gt, {
+            name: Trajectory(stamps[: len(p)], np.asarray(p)) for name, p in self._est.items() if p
+        }
+
+    @property
+    def failures(self) -> dict[str, str]:
+        """``{name: why}`` of the front-ends whose update raised in this episode."""
+        return dict(self._failed)
 
     def seconds_per_scan(self, name: str) -> float:
-        return self._seconds[name] / max(1, len(self._stamps))
+        calls = len(self._est[name]) + (name in self._failed)
+        return self._seconds[name] / max(1, calls)
 
     def score(self, delta_m: float) -> dict[str, dict]:
         """Metrics of every front-end against the ground truth at Δ = ``delta_m``."""
         gt, estimates = self.trajectories()
         out = {}
-        for name, est in estimates.items():
-            try:
-                result = evaluate(gt, est, delta_m=delta_m)
-            except ValueError as exc:  # too short for delta_m, too little coverage, ...
+        for name in self.frontends:
+            if name in self._failed:
                 record = dict.fromkeys(RESULT_FIELDS, float("nan"))
-                record["error"] = f"{type(exc).__name__}: {exc}"
+                record["error"] = self._failed[name]
             else:
-                record = {field: getattr(result, field) for field in RESULT_FIELDS}
+                try:
+                    result = evaluate(gt, estimates[name], delta_m=delta_m)
+                except ValueError as exc:  # too short for delta_m, too little coverage, ...
+                    record = dict.fromkeys(RESULT_FIELDS, float("nan"))
+                    record["error"] = f"{type(exc).__name__}: {exc}"
+                else:
+                    record = {field: getattr(result, field) for field in RESULT_FIELDS}
             record["seconds_per_scan"] = self.seconds_per_scan(name)
             closures = getattr(self.frontends[name], "loop_closures", None)
             record["loop_closures"] = record["false_closures"] = None  # no loop closure
-            if closures is not None:  # judged here, after the run: never seen by the front-end
+            if closures is not None and name not in self._failed:  # judged after the run
                 false = judge_closures(gt.stamps, gt.poses, closures())
                 record["loop_closures"], record["false_closures"] = len(false), sum(false)
             out[name] = record

@@ -77,3 +77,29 @@ def test_variation_none_benches_the_fixed_run(tmp_path):
     assert bench_command(BenchConfig(("Static",), ("wheel",), variation="none")).endswith(
         "--variation none"
     )
+
+
+def test_tables_show_a_failed_frontend_as_failed_not_as_missing():
+    from slamgym.evaluation.bench import markdown_tables
+
+    nan = float("nan")
+    base = {k: None for k in RECORD_FIELDS} | {"scenario": "Static", "seed": 0}
+    records = [
+        base | {"frontend": "crashes", "delta_m": d, "ate_m": nan, "rte_pct": nan,
+                "rre_deg_per_m": nan, "seconds_per_scan": 0.01,
+                "error": "front-end failed at t = 129.00 s: RuntimeError: indeterminate"}
+        for d in (10.0, 1.0)
+    ] + [
+        base | {"frontend": "short", "delta_m": d, "ate_m": nan, "rte_pct": nan,
+                "rre_deg_per_m": nan, "seconds_per_scan": 0.01,
+                "error": "ValueError: the path is shorter than delta"}
+        for d in (10.0, 1.0)
+    ]  # fmt: skip
+    text = markdown_tables(records, BenchConfig(scenarios=("Static",), frontends=("crashes",)))
+
+    def rows(name):
+        return [line for line in text.splitlines() if line.startswith(f"| {name} ")]
+
+    assert [("failed" in r, "–" in r) for r in rows("crashes")[:2]] == [(True, False)] * 2
+    assert [("failed" in r, "–" in r) for r in rows("short")[:2]] == [(False, True)] * 2
+    assert "10.0" in rows("crashes")[2]  # ms per scan: its time until it failed

@@ -120,3 +120,49 @@ def test_needs_frontends_and_a_positive_delta():
         SlamEvaluation(gym.make("slamgym/Static-v0"), frontends={})
     with pytest.raises(ValueError, match="delta_m"):
         SlamEvaluation(gym.make("slamgym/Static-v0"), frontends={"s": Spy()}, delta_m=-1)
+
+
+class Crashes:
+    """Wheel odometry that raises on its fourth update, as a diverging system might."""
+
+    def __init__(self):
+        self.inner = make_frontend("wheel")
+        self.calls = 0
+
+    def reset(self, spec):
+        self.inner.reset(spec)
+        self.calls = 0
+
+    def update(self, obs, time):
+        self.calls += 1
+        if self.calls == 4:
+            raise RuntimeError("Indeterminate linear system")
+        return self.inner.update(obs, time)
+
+    def config(self):
+        return {}
+
+
+class GoesNaN(Parked):
+    def update(self, obs, time):
+        return np.full((4, 4), np.nan) if time > 0.25 else np.eye(4)
+
+
+def test_a_failing_frontend_is_scored_as_failed_and_the_others_go_on(caplog):
+    crashes = Crashes()
+    env = SlamEvaluation(
+        gym.make("slamgym/Static-v0", laps=0.01),
+        frontends={"crashes": crashes, "wheel": make_frontend("wheel"), "nan": GoesNaN()},
+        delta_m=0.5,
+    )
+    info = run_episode(env)
+    slam = info["slam"]
+    assert crashes.calls == 4  # never called again after it raised
+    assert slam["crashes"]["error"].startswith("front-end failed at t = 0.30 s: RuntimeError")
+    assert np.isnan(slam["crashes"]["ate_m"]) and np.isnan(slam["crashes"]["rte_pct"])
+    assert slam["nan"]["error"].startswith("front-end failed at t = 0.30 s: ValueError")
+    assert np.isfinite(slam["wheel"]["ate_m"]) and slam["wheel"].get("error") is None
+    gt, est = env.trajectories()
+    assert len(est["crashes"]) == 3 and np.array_equal(est["crashes"].stamps, gt.stamps[:3])
+    assert len(est["wheel"]) == len(gt)
+    assert "Indeterminate linear system" in caplog.text and "Traceback" in caplog.text
