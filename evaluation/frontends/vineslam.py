@@ -4,7 +4,9 @@ Per scan (``update``), one stage per comment in :meth:`VineSlam.update`:
 
 1. prior: the odometry front-end named by ``prior`` (``wheel``, ``lidar``, ``lidar-inertial``;
    the seed's contribution was swapping it) gives its pose; its motion since the last scan,
-   ``delta`` = base_link(k-1)<-base_link(k), drives the filter;
+   ``delta`` = base_link(k-1)<-base_link(k), drives the filter. The wheel prior's rotation is
+   VineSLAM's: roll and pitch from the gyro, yaw blended from the wheels' and the gyro's
+   (``gyro``, :mod:`.vineslam_pf.innovation`), so a wheel slipping does not turn the filter;
 2. deskew: every point moved into the LiDAR frame at the end of the revolution with that motion
    (the wheels') or with the filter's own motion over the last scan (the LiDAR priors');
 3. features (base_link): corners and planars from the curvature along each ring (LeGO-LOAM's
@@ -33,11 +35,15 @@ from typing import Any
 
 import numpy as np
 
-from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
+from slamgym.evaluation.frontends.base import Frontend, FrontendSpec, imu_samples
 from slamgym.evaluation.frontends.vineslam_pf.features import (
     FeatureConfig,
     extract_features,
     voxel_first,
+)
+from slamgym.evaluation.frontends.vineslam_pf.innovation import (
+    gyro_rotation,
+    wheel_gyro_increment,
 )
 from slamgym.evaluation.frontends.vineslam_pf.likelihood import (
     associate,
@@ -54,9 +60,10 @@ from slamgym.evaluation.frontends.vineslam_pf.semiplanes import SemiplaneMap, fi
 from slamgym.evaluation.frontends.vineslam_pf.voxel_map import FeatureVoxelMap
 
 PRIORS = ("wheel", "lidar", "lidar-inertial")
-# The wheel prior is planar: it says nothing of z, roll and pitch, so the filter explores them
-# only as far as the floor and ramps need (30 % of the in-plane noise; at full scale pitch
-# wandered, docs/frontends.md). The LiDAR priors are 6-DoF.
+# The wheels say nothing of z, roll and pitch (the gyro gives the increment's roll and pitch),
+# so the filter explores them only as far as the floor and ramps need (30 % of the in-plane
+# noise; at full scale pitch wandered, docs/frontends.md; 10 % or 100 % left the uneven floor's
+# error as it was, docs/vineslam.md). The LiDAR priors are 6-DoF.
 DEFAULT_NOISE = {
     "wheel": MotionNoise(off_plane_scale=0.3),
     "lidar": MotionNoise(),
@@ -102,6 +109,9 @@ class VineSlam(Frontend):
             prior measured it) or ``estimate`` (the filter's over the last scan, constant
             velocity); default ``prior`` for the wheels, ``estimate`` for the LiDAR priors,
             whose failures (a spin of 10 deg per scan) would otherwise distort the scan itself.
+        gyro: the wheel prior's increment takes its roll, pitch and (blended) yaw from the
+            gyro, as VineSLAM's does (:mod:`.vineslam_pf.innovation`); default True for the
+            wheel prior. The LiDAR priors measure their own rotation (must be False).
         seed: the filter's random generator (noise, RANSAC, resampling).
     """
 
@@ -127,6 +137,7 @@ class VineSlam(Frontend):
         fallback: str | None = "default",
         fallback_share: float = 0.2,
         deskew_with: str = "default",
+        gyro: bool | str = "default",
         seed: int = 0,
     ) -> None:
         if prior not in PRIORS:
@@ -162,6 +173,13 @@ class VineSlam(Frontend):
         self.plane_voxel, self.plane_range = float(plane_voxel), float(plane_range)
         self.feature_cfg = features if features is not None else FeatureConfig()
         self.seed = seed
+        if gyro == "default":
+            gyro = prior == "wheel"
+        if gyro not in (True, False):
+            raise ValueError(f"gyro must be True or False, got {gyro!r}")
+        if gyro and prior != "wheel":
+            raise ValueError(f"gyro applies to the wheel prior only, not to prior {prior!r}")
+        self.gyro = bool(gyro)
         self.prior = make_prior(prior)  # fails now, with a clear message, if it is missing
         self.fallback_name, self.fallback_share = fallback, float(fallback_share)
         if deskew_with == "default":
@@ -183,6 +201,7 @@ class VineSlam(Frontend):
         self.rng = np.random.default_rng(self.seed)
         self._T_bl = np.asarray(spec.extrinsics["lidar"], dtype=float)  # base_link<-lidar
         self._T_bl_inv = np.linalg.inv(self._T_bl)
+        self._T_bi = np.asarray(spec.extrinsics["imu"], dtype=float) if self.gyro else None
         self.particles = ParticleSet.around(np.eye(4), self.n)
         self.corners = FeatureVoxelMap("line", self.voxel, self.truncation)
         self.planars = FeatureVoxelMap("plane", self.voxel, self.truncation)
@@ -204,10 +223,13 @@ class VineSlam(Frontend):
         t0 = _time.perf_counter()
         # 1. prior: its motion since the last scan
         prior_pose = np.asarray(self.prior.update(obs, time), dtype=float)
-        if self._prior_pose is None:
+        first = self._prior_pose is None
+        if first:
             self._prior_pose = prior_pose
         delta = np.linalg.inv(self._prior_pose) @ prior_pose
         self._prior_pose = prior_pose
+        if self.gyro and not first:
+            delta = wheel_gyro_increment(delta, self._gyro_rotation(obs))
         fb_delta = None
         if self.fallback is not None:
             fb_pose = np.asarray(self.fallback.update(obs, time), dtype=float)
@@ -289,6 +311,12 @@ class VineSlam(Frontend):
         self._pose = pose
         return pose.copy()
 
+    def _gyro_rotation(self, obs: dict[str, Any]) -> np.ndarray:
+        """The gyro's rotation (base_link) over this observation's IMU samples."""
+        imu = imu_samples(obs, "vineslam's gyro option needs obs['imu'] ((K, 10) gyro, ...)")
+        R_bi = self._T_bi[:3, :3]  # base_link <- imu
+        return gyro_rotation(imu[:, :3] @ R_bi.T, 1.0 / self.spec.imu_rate_hz)
+
     def config(self) -> dict[str, Any]:
         return {
             "name": self.name,
@@ -297,6 +325,7 @@ class VineSlam(Frontend):
             "fallback": self.fallback_name,
             "fallback_share": self.fallback_share,
             "deskew_with": self.deskew_with,
+            "gyro": self.gyro,
             "particles": self.n,
             "noise": dict(self.noise.__dict__),
             "sigma_point": self.sigma_point,

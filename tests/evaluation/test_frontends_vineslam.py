@@ -3,6 +3,7 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from slamgym.agents import RouteFollower
 from slamgym.evaluation.frontends import FRONTENDS, FrontendSpec, make_frontend
@@ -25,6 +26,7 @@ def test_registry_names_and_priors():
         lidar = prior != "wheel"
         assert fe.config()["fallback"] == ("wheel" if lidar else None)
         assert fe.config()["deskew_with"] == ("estimate" if lidar else "prior")
+        assert fe.config()["gyro"] == (not lidar)  # VineSLAM's wheel-and-gyro increment
 
 
 def test_bad_and_missing_prior(monkeypatch):
@@ -41,18 +43,24 @@ def test_bad_and_missing_prior(monkeypatch):
         VineSlam(fallback_share=1.0)
     with pytest.raises(ValueError, match="deskew_with"):
         VineSlam(deskew_with="imu")
+    with pytest.raises(ValueError, match="gyro applies to the wheel prior only"):
+        VineSlam(prior="lidar", gyro=True)
+    with pytest.raises(ValueError, match="gyro must be"):
+        VineSlam(gyro="yes")
     with pytest.raises(RuntimeError, match="reset"):
         VineSlam().update({}, 0.0)
 
 
 def test_static_episode_tracks_ground_truth():
-    """8 s of a Static lap (about 5 m, from rest): ATE and final error small, z held. On the
-    flat floor of the ideal profile: on the realistic default's uneven floor this filter ends
-    0.15 m off sideways (docs/vineslam.md), a weakness of the filter kept in view there."""
-    env = gym.make("slamgym/Static-v0", profile="ideal")
+    """8 s of a Static lap (about 5 m, from rest) on the realistic default's uneven floor: ATE,
+    final error and yaw small, z held. Starting from rest the drive wheels slip there and the
+    wheels' yaw runs 5 deg from the body's; without the gyro in the increment (VineSLAM's) the
+    filter kept ~1.5 deg of it and ended 0.15 m off sideways (docs/vineslam.md)."""
+    env = gym.make("slamgym/Static-v0")
     obs, info = env.reset(seed=0)
     driver = RouteFollower(env.unwrapped)
     fe = make_frontend("vineslam-wheel", particles=60)
+    assert fe.config()["gyro"] is True
     fe.reset(FrontendSpec.from_env(env))
     T0 = np.linalg.inv(info["ground_truth"]["pose"])
     stamps, est, gt = [], [], []
@@ -67,6 +75,13 @@ def test_static_episode_tracks_ground_truth():
     assert np.linalg.norm(gt[-1, :3, 3] - gt[0, :3, 3]) > 3.0
     result = evaluate(Trajectory(stamps, gt), Trajectory(stamps, est), delta_m=1.0)
     assert result.ate_m < 0.05, result.ate_m
-    assert np.linalg.norm(est[-1, :3, 3] - gt[-1, :3, 3]) < 0.10
+    final = est[-1, :3, 3] - gt[-1, :3, 3]
+    assert np.linalg.norm(final[:2]) < 0.04, final  # was 0.154 m sideways without the gyro
+    assert np.linalg.norm(final) < 0.08, final
+    yaw_err = [
+        Rotation.from_matrix(np.linalg.inv(g[:3, :3]) @ e[:3, :3]).as_euler("ZYX")[0]
+        for e, g in zip(est, gt)
+    ]
+    assert np.degrees(np.abs(yaw_err)).max() < 1.0  # was 2.8 deg
     assert np.abs(est[:, 2, 3]).max() < 0.05
     assert len(fe.semiplanes) >= 3  # floor, walls, ceiling
