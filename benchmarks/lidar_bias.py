@@ -18,6 +18,9 @@ weighted means (the LM's Huber weights at the true motion), so a group that move
 sensor shows as a mean dx < 0 (pulling towards no motion). Run:
 
     nice -n 10 .venv/bin/python benchmarks/lidar_bias.py --steps 250 --json /tmp/bias.json
+
+``--seed`` picks the episode, ``--without floor`` (any ``Realism.without`` effect) turns one
+effect of the profile off, e.g. the uneven floor (docs/lego_loam.md, "On the uneven floor").
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ from slamgym.evaluation.frontends.loam import optimization as opt
 from slamgym.evaluation.frontends.loam.association import match_edges
 from slamgym.evaluation.frontends.loam.deskew import constant_motion
 from slamgym.evaluation.frontends.loam.projection import project
+from slamgym.realism import realism_profile
 
 HEIGHT_BINS = np.array([-1.0, -0.6, -0.2, 0.2, 1.0, 2.0, 5.0])  # m, scan frame
 RANGE_BINS = np.array([0.0, 3.0, 6.0, 10.0, 15.0, 25.0, 100.0])  # m
@@ -117,20 +121,27 @@ def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenario", default="Static")
     ap.add_argument("--steps", type=int, default=250)
+    ap.add_argument("--seed", type=int, default=0, help="the episode's seed")
     ap.add_argument("--profile", default="realistic")
+    ap.add_argument(
+        "--without", default=None, help="a realism effect to turn off, e.g. floor (level floor)"
+    )
     ap.add_argument("--json", default=None)
     ap.add_argument("--options", default="{}", help="lidar's keyword arguments, JSON")
     ap.add_argument("--cache", default=None, help="pickle of the recorded drive (made if absent)")
     args = ap.parse_args(argv)
+    label = args.profile + (f" without {args.without}" if args.without else "")
+    if args.without:
+        args.profile = realism_profile(args.profile).without(args.without)
     if args.cache and Path(args.cache).exists():
         spec, seq = pickle.loads(Path(args.cache).read_bytes())
     else:
-        spec, seq = record(args.scenario, args.steps, args.profile)
+        spec, seq = record(args.scenario, args.steps, args.profile, args.seed)
         if args.cache:
             Path(args.cache).write_bytes(pickle.dumps((replace(spec, lidar_points=None), seq)))
     if spec.lidar_points is None:  # not pickled: the env's conversion
         env = gym.make(f"slamgym/{args.scenario}-v0", profile=args.profile)
-        env.reset(seed=0)
+        env.reset(seed=args.seed)
         spec = replace(spec, lidar_points=FrontendSpec.from_env(env).lidar_points)
     motions = scan_motions(spec, seq)
     on = straights(spec, seq, motions)
@@ -168,7 +179,8 @@ def main(argv=None) -> dict:
     true_dx = np.array([0.0] + [(np.linalg.inv(a) @ b)[0, 3] for a, b in zip(gts[:-1], gts[1:])])
     report = {
         "scenario": args.scenario,
-        "profile": args.profile,
+        "profile": label,
+        "seed": args.seed,
         "options": options,
         "pairs_on_straights": int(len(solver)),
         "edge_matches": int(len(c["dx"])),

@@ -158,8 +158,9 @@ def test_static_straight_forward_distance():
     """The forward distance ``lidar`` reports on the first straight, from step 30 (at speed) to
     150, against the truth: the ring-crossing bias is gone (docs/lego_loam.md). On a level floor
     (the realistic profile without its uneven floor), where the bias was diagnosed: on the uneven
-    floor the same straight comes out 0.69 % short (seeded) or 0.30 % (fixed run), not yet
-    diagnosed."""
+    floor the same straight comes out 0.69 % short (seeded) or 0.30 % (fixed run); over four
+    seeds -0.48 % against -0.24 % level, the level floor itself scattering by +-0.3 %, and the
+    cause (in the edge step, not the ground plane's) is not found (docs/lego_loam.md)."""
     env = gym.make("slamgym/Static-v0", profile=Realism.realistic().without("floor"))
     obs, info = env.reset(seed=0)
     fe = make_frontend("lidar")
