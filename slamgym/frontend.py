@@ -117,16 +117,37 @@ class Frontend(abc.ABC):
     def config(self) -> dict[str, Any]:
         """The resolved configuration as plain JSON-able data, to store next to results."""
 
+    def requires(self) -> frozenset[str]:
+        """The observation keys this front-end reads (``lidar``, ``imu``, ``wheels``, ...), so
+        a replay can skip it on a recording without them; ``wheels`` is also met by ``odom``
+        (a recorded odometry, read by the ``wheel`` front-end). Default: none declared (it is
+        run, and fails if it needs what is missing)."""
+        return frozenset()
 
-def imu_samples(obs: dict[str, Any], missing: str) -> np.ndarray:
-    """``obs["imu"]`` as a (K >= 1, 10) float array (gyro xyz, accel xyz, quaternion wxyz).
-    ``missing``: the KeyError's message when the observation has none."""
+
+def imu_samples(obs: dict[str, Any], missing: str, allow_empty: bool = False) -> np.ndarray:
+    """``obs["imu"]`` as a (K, 10) float array (gyro xyz, accel xyz, quaternion wxyz), K >= 1
+    (or K >= 0 with ``allow_empty``: a recording's IMU may leave a revolution without a
+    sample). ``missing``: the KeyError's message when the observation has none."""
     if "imu" not in obs:
         raise KeyError(missing)
     imu = np.asarray(obs["imu"], dtype=np.float64)
-    if imu.ndim != 2 or imu.shape[1] != 10 or len(imu) == 0:
-        raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= 1, got {imu.shape}")
+    if imu.ndim == 1 and imu.size == 0:
+        imu = imu.reshape(0, 10)
+    if imu.ndim != 2 or imu.shape[1] != 10 or (len(imu) == 0 and not allow_empty):
+        least = 0 if allow_empty else 1
+        raise ValueError(f"obs['imu'] must have shape (K, 10) with K >= {least}, got {imu.shape}")
     return imu
+
+
+def imu_sample_period(spec: FrontendSpec, k: int) -> float:
+    """The time (s) each of a revolution's ``k`` IMU samples stands for: ``1 / imu_rate_hz``
+    when ``k`` is the rate's whole number per revolution (the simulator's 20 at 200 Hz), else
+    ``lidar_period / k``, so the gyro integrates over exactly one revolution whatever the rate
+    (a 31 Hz IMU gives 3 or 4 samples a scan; the samples are taken as evenly spread)."""
+    if k == round(spec.lidar_period * spec.imu_rate_hz):
+        return 1.0 / spec.imu_rate_hz
+    return spec.lidar_period / k
 
 
 ENTRY_POINT_GROUP = "slamgym.frontends"

@@ -25,7 +25,12 @@ from kiss_icp.config import load_config
 from kiss_icp.kiss_icp import KissICP
 from scipy.spatial.transform import Rotation
 
-from slamgym.evaluation.frontends.base import Frontend, FrontendSpec, imu_samples
+from slamgym.evaluation.frontends.base import (
+    Frontend,
+    FrontendSpec,
+    imu_sample_period,
+    imu_samples,
+)
 from slamgym.evaluation.frontends.loam.deskew import ImuRotation
 from slamgym.evaluation.frontends.wheel import WheelOdometry
 
@@ -121,14 +126,23 @@ class KissIcpFrontend(Frontend):
     def _with_gyro(self, step: np.ndarray, obs: dict[str, Any]) -> np.ndarray:
         """The encoders' planar ``step`` (base_link) with the gyro's 3-D rotation over the
         revolution and the encoders' distance along its half-way heading."""
-        imu = imu_samples(obs, "kiss-icp with prediction='wheel-imu' needs obs['imu'] (K, 10)")
+        imu = imu_samples(
+            obs, "kiss-icp with prediction='wheel-imu' needs obs['imu'] (K, 10)", True
+        )
+        if len(imu) == 0:  # no sample in this revolution: the encoders' planar step
+            return step
         spec = self.spec
-        R = ImuRotation(imu[:, :3] @ self._R_bi.T, 1.0 / spec.imu_rate_hz, spec.lidar_period).end
+        dt = imu_sample_period(spec, len(imu))
+        R = ImuRotation(imu[:, :3] @ self._R_bi.T, dt, spec.lidar_period).end
         half = Rotation.from_rotvec(Rotation.from_matrix(R).as_rotvec() / 2.0)
         out = np.eye(4)
         out[:3, :3] = R
         out[:3, 3] = math.copysign(np.linalg.norm(step[:2, 3]), step[0, 3]) * half.apply([1, 0, 0])
         return out
+
+    def requires(self) -> frozenset[str]:
+        extra = {"constant-velocity": (), "wheel": ("wheels",), "wheel-imu": ("wheels", "imu")}
+        return frozenset({"lidar", *extra[self.prediction]})
 
     def config(self) -> dict[str, Any]:
         out = {"name": self.name, "kiss_icp": self._cfg.model_dump()}

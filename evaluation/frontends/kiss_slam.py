@@ -130,6 +130,9 @@ class KissSlamFrontend(Frontend):
             out.append((self._node_stamps[i], self._node_stamps[j], T))
         return out
 
+    def requires(self) -> frozenset[str]:
+        return frozenset({"lidar"})
+
     def config(self) -> dict[str, Any]:
         out = {"name": self.name, "kiss_slam": self._cfg.model_dump()}
         out["kiss_slam"].pop("out_dir", None)  # the package's own CLI output folder, unused

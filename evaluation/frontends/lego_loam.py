@@ -178,6 +178,9 @@ class LegoLoam(Frontend):
                     pose = self.keyframes.poses[-1]
         self.fusion.mapped(pose, odom_pose)
 
+    def requires(self) -> frozenset[str]:
+        return frozenset({"lidar", "imu"} if self.params["imu"] else {"lidar"})
+
     def config(self) -> dict[str, Any]:
         out = {"name": self.name, **self.params, "odometry": self.odometry.config()}
         out["frame"] = "map = scan frame (base_link axes at the LiDAR origin) at the first scan"

@@ -169,6 +169,9 @@ class LidarOdometry(Frontend):
         self._motion = T
         return self._integrator.add(T)
 
+    def requires(self) -> frozenset[str]:
+        return frozenset({"lidar"})
+
     def config(self) -> dict[str, Any]:
         out = {"name": self.name, **self.params}
         out["frame"] = "scan frame = base_link axes at the LiDAR origin; T per revolution end"

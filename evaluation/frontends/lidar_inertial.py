@@ -4,7 +4,9 @@ What the IMU adds, per revolution (the seed's ``use_imu``):
 
 * the gyro (``obs["imu"][:, 0:3]``, rad/s in the IMU frame, rotated into the scan frame with
   the extrinsics) is integrated over the revolution (eq. 3.8, as rotation matrices; sample k at
-  ``k / imu_rate_hz`` s after the scan starts, held until the next);
+  ``k / imu_rate_hz`` s after the scan starts, held until the next; with another number K of
+  samples in a revolution, as a recording at any rate gives, sample k at ``k period / K``, and
+  with none the ``lidar`` constant-velocity model for that revolution);
 * each point is rotated by R(t_end)^T R(t_p) to the end of its revolution (eq. 3.9);
 * the integrated rotation R(t_end) is the initial guess of the scan-to-scan rotation (the
   translation guess stays the previous motion's, constant velocity); when no level floor is
@@ -26,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from slamgym.evaluation.frontends.base import imu_samples
+from slamgym.evaluation.frontends.base import imu_sample_period, imu_samples
 from slamgym.evaluation.frontends.lidar import Deskew, LidarOdometry
 from slamgym.evaluation.frontends.loam import optimization as opt
 from slamgym.evaluation.frontends.loam.deskew import ImuRotation
@@ -38,10 +40,15 @@ class LidarInertialOdometry(LidarOdometry):
     name = "lidar-inertial"
 
     def _motion_model(self, obs: dict[str, Any]) -> tuple[np.ndarray, Deskew]:
-        imu = imu_samples(obs, "lidar-inertial needs obs['imu'] ((K, 10) gyro, accel, quaternion)")
+        imu = imu_samples(
+            obs, "lidar-inertial needs obs['imu'] ((K, 10) gyro, accel, quaternion)", True
+        )
+        if len(imu) == 0:  # no sample in this revolution: the lidar's constant velocity
+            return super()._motion_model(obs)
         spec = self.spec
         R_bi = np.asarray(spec.extrinsics["imu"], dtype=float)[:3, :3]  # base_link <- imu
-        rot = ImuRotation(imu[:, :3] @ R_bi.T, 1.0 / spec.imu_rate_hz, spec.lidar_period)
+        dt = imu_sample_period(spec, len(imu))
+        rot = ImuRotation(imu[:, :3] @ R_bi.T, dt, spec.lidar_period)
         guess = self._motion.copy()
         guess[:3, :3] = rot.end
 
@@ -53,6 +60,9 @@ class LidarInertialOdometry(LidarOdometry):
     def _level_fallback(self, guess: np.ndarray) -> np.ndarray:
         roll, pitch = opt.from_matrix(guess)[[opt.ROLL, opt.PITCH]]
         return np.array([roll, pitch, 0.0])  # the gyro's, in the order ROLL, PITCH, TZ
+
+    def requires(self) -> frozenset[str]:
+        return frozenset({"lidar", "imu"})
 
     def config(self) -> dict[str, Any]:
         out = super().config()

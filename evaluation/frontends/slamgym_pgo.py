@@ -184,6 +184,14 @@ class SlamgymPgo(Frontend):
             self.loops.close(self.keyframes)
         return self._output(odom)
 
+    def requires(self) -> frozenset[str]:
+        out = set(self.odometry.requires()) | {"lidar"}
+        if self.wheel is not None:
+            out.add("wheels")
+        if self.cfg.attitude == "imu":
+            out.add("imu")
+        return frozenset(out)
+
     def config(self) -> dict[str, Any]:
         return {
             "name": self.name,

@@ -289,6 +289,12 @@ class VineSlam(Frontend):
         self._pose = pose
         return pose.copy()
 
+    def requires(self) -> frozenset[str]:
+        out = {"lidar", *self.prior.requires()}
+        if self.fallback is not None:
+            out |= self.fallback.requires()
+        return frozenset(out)
+
     def config(self) -> dict[str, Any]:
         return {
             "name": self.name,

@@ -81,15 +81,21 @@ class Attitude:
         self._quat: np.ndarray | None = None  # the IMU's latest world<-imu (w, x, y, z)
 
     def read(self, obs: dict[str, Any]) -> None:
-        """Keep the attitude of the observation's latest IMU sample."""
+        """Keep the attitude of the observation's latest IMU sample (the last one while a
+        recording's revolutions bring none, or only samples without an orientation)."""
         missing = "slamgym-pgo with attitude='imu' needs obs['imu'] (or attitude='off')"
-        self._quat = imu_samples(obs, missing)[-1, 6:10].copy()
+        imu = imu_samples(obs, missing, allow_empty=True)
+        if len(imu) and np.any(imu[-1, 6:10]):
+            self._quat = imu[-1, 6:10].copy()
 
     def add(self, k: int) -> bool:
-        """At keyframe ``k``: its attitude factor (True), or, at keyframe 0, ``up_odom``."""
+        """At keyframe ``k``: its attitude factor (True), or, at the first keyframe with an
+        attitude (keyframe 0 in the simulator), ``up_odom``."""
+        if self._quat is None:
+            return False
         up = self.R_bi @ (quat_to_mat(self._quat).T @ UP)  # "up" in base_link
-        if k == 0:  # the odom frame is keyframe 0's base_link
-            self.up_odom = self.graph.pose(0)[:3, :3] @ up
+        if self.up_odom is None:  # keyframe 0: the odom frame is its base_link
+            self.up_odom = self.graph.pose(k)[:3, :3] @ up
             return False
         self.graph.add_attitude(k, self.up_odom, up, self.sigma)
         return True
