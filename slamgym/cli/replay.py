@@ -32,7 +32,7 @@ def add_parser(sub) -> None:
         "record` (read as it is), or any ROS 2 bag folder or ROS 1 .bag file: then name its "
         "topics below (a LiDAR or IMU topic is found by type when the bag has only one) and give "
         "the ground truth. Front-ends that need what the bag lacks (wheel encoders, an IMU) are "
-        "skipped with a message. Details: docs/usage.md, 'Replaying bags from elsewhere'.",
+        "skipped with a message. Details: docs/usage.md, 'Bags from elsewhere'.",
     )
     p.add_argument("bag", help="bag folder (rosbag2) or .bag file (ROS 1)")
     add_frontends(p)

@@ -45,3 +45,39 @@ def test_replay_prints_bench_tables_and_writes_results(recorded, tmp_path, capsy
 def test_replay_of_a_non_bag(tmp_path, capsys):
     assert main(["replay", str(tmp_path), "--frontends", "wheel", "--quiet"]) == 1
     assert "no metadata.yaml" in capsys.readouterr().err
+
+
+def test_replay_a_ros1_velodyne_bag(layouts, tmp_path, capsys):
+    out = tmp_path / "velo"
+    args = ["replay", str(layouts["velodyne"]), "--frontends", "wheel,kiss-icp", "--quiet"]
+    args += ["--gt-topic", "/mocap/pose", "--odom-topic", "/odom"]
+    args += ["--extrinsics", str(layouts["extrinsics"]), "--out", str(out)]
+    assert main(args) == 0
+    assert "Table 4.1-style" in capsys.readouterr().out
+    records = json.loads((out / "results.json").read_text())
+    assert {r["frontend"] for r in records} == {"wheel", "kiss-icp"}
+    assert all(r["scenario"] == "velodyne" for r in records)
+
+
+def test_replay_the_seed_layout_skips_the_wheel_frontends(layouts, capsys):
+    args = ["replay", str(layouts["seed"]), "--frontends", "wheel,kiss-icp", "--quiet"]
+    assert main([*args, "--gt", str(layouts["gt_tum"])]) == 0
+    captured = capsys.readouterr()
+    assert "skipped wheel: it needs wheel encoders" in captured.err
+    assert "kiss-icp" in captured.out
+    # nothing left to run is an error, naming why
+    assert (
+        main(
+            [
+                "replay",
+                str(layouts["seed"]),
+                "--frontends",
+                "wheel",
+                "--quiet",
+                "--gt",
+                str(layouts["gt_tum"]),
+            ]
+        )
+        == 1
+    )
+    assert "no front-end left to run" in capsys.readouterr().err
