@@ -35,7 +35,12 @@ from typing import Any
 
 import numpy as np
 
-from slamgym.evaluation.frontends.base import Frontend, FrontendSpec, imu_samples
+from slamgym.evaluation.frontends.base import (
+    Frontend,
+    FrontendSpec,
+    imu_sample_period,
+    imu_samples,
+)
 from slamgym.evaluation.frontends.vineslam_pf.features import (
     FeatureConfig,
     extract_features,
@@ -228,8 +233,9 @@ class VineSlam(Frontend):
             self._prior_pose = prior_pose
         delta = np.linalg.inv(self._prior_pose) @ prior_pose
         self._prior_pose = prior_pose
-        if self.gyro and not first:
-            delta = wheel_gyro_increment(delta, self._gyro_rotation(obs))
+        gyro = self._gyro_rotation(obs) if self.gyro and not first else None
+        if gyro is not None:  # else the wheels' rotation, for a revolution without samples
+            delta = wheel_gyro_increment(delta, gyro)
         fb_delta = None
         if self.fallback is not None:
             fb_pose = np.asarray(self.fallback.update(obs, time), dtype=float)
@@ -311,11 +317,23 @@ class VineSlam(Frontend):
         self._pose = pose
         return pose.copy()
 
-    def _gyro_rotation(self, obs: dict[str, Any]) -> np.ndarray:
-        """The gyro's rotation (base_link) over this observation's IMU samples."""
-        imu = imu_samples(obs, "vineslam's gyro option needs obs['imu'] ((K, 10) gyro, ...)")
+    def _gyro_rotation(self, obs: dict[str, Any]) -> np.ndarray | None:
+        """The gyro's rotation (base_link) over this observation's IMU samples; None when the
+        revolution has none (a recording's slower IMU may leave one without a sample)."""
+        msg = "vineslam's gyro option needs obs['imu'] ((K, 10) gyro, ...)"
+        imu = imu_samples(obs, msg, allow_empty=True)
+        if not len(imu):
+            return None
         R_bi = self._T_bi[:3, :3]  # base_link <- imu
-        return gyro_rotation(imu[:, :3] @ R_bi.T, 1.0 / self.spec.imu_rate_hz)
+        return gyro_rotation(imu[:, :3] @ R_bi.T, imu_sample_period(self.spec, len(imu)))
+
+    def requires(self) -> frozenset[str]:
+        out = {"lidar", *self.prior.requires()}
+        if self.gyro:
+            out.add("imu")
+        if self.fallback is not None:
+            out |= self.fallback.requires()
+        return frozenset(out)
 
     def config(self) -> dict[str, Any]:
         return {
