@@ -125,13 +125,22 @@ def drive(
     progress: bool = False,
     env_kwargs: dict | None = None,
     on_step=None,
+    on_reset=None,
+    wrap=None,
 ) -> DriveReport:
     """Drive ``laps`` laps of ``scenario`` with the RouteFollower.
 
-    ``on_step(obs, info)``, when given, sees every step.
+    ``on_reset(obs, info)`` / ``on_step(obs, info)``, when given, see the reset's and every
+    step's observation; ``wrap(env)``, when given, is handed the env before the reset and
+    returns the env to drive (the viewer's ``attach`` returns it as it is).
     """
     spec = get_scenario(scenario)
     tally = _Tally()
+
+    def reset(obs, info):
+        tally.reset(obs, info)
+        if on_reset is not None:
+            on_reset(obs, info)
 
     def step(obs, info):
         tally.step(obs, info)
@@ -143,7 +152,8 @@ def drive(
         laps,
         seed,
         env_kwargs=env_kwargs,
-        on_reset=tally.reset,
+        wrap=wrap,
+        on_reset=reset,
         on_step=step,
         progress=progress,
         desc=spec.name,

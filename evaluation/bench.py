@@ -68,23 +68,36 @@ def run_scenario(
     profile: str = "realistic",
     variation: str = "seeded",
     on_step=None,
+    viewer=None,
 ):
     """One simulation of ``scenario`` (realism ``profile``, seed ``variation``) feeding every
     front-end (names, made
     here); picklable results. ``on_step(obs, info)`` sees every step; without it a tqdm bar at
-    ``slot`` shows the run's progress."""
+    ``slot`` shows the run's progress. ``viewer``: a
+    :class:`~slamgym.evaluation.viewer.RerunLog` the run is logged to (in this process)."""
     from slamgym.agents.episode import run_route_episode
     from slamgym.envs.scenarios import get_scenario
     from slamgym.evaluation.wrappers import SlamEvaluation
 
     def evaluate(env):  # the names are resolved here, in the worker (plug-ins included)
-        return SlamEvaluation(env, frontends, delta_m=DELTAS[0])
+        env = SlamEvaluation(env, frontends, delta_m=DELTAS[0])
+        return env if viewer is None else viewer.attach(env)
+
+    progress, on_reset, step = on_step is None, None, on_step
+    if viewer is not None:
+        on_reset = viewer.log
+
+        def step(obs, info):
+            viewer.log(obs, info)
+            if on_step is not None:
+                on_step(obs, info)
 
     name = get_scenario(scenario).name
     wall = time.perf_counter()
     ep = run_route_episode(
         name, laps, seed, env_kwargs={"profile": profile, "variation": variation},
-        wrap=evaluate, on_step=on_step, progress=on_step is None, desc=f"{name:<18}",
+        wrap=evaluate, on_reset=on_reset, on_step=step, progress=progress,
+        desc=f"{name:<18}",
         position=slot,
     )  # fmt: skip
     result = episode_result(ep.env, name, seed, ep.env.frontends, ep.info, wall)
@@ -119,7 +132,9 @@ def episode_result(env, scenario: str, seed: int, frontends: dict, info: dict, w
     }
 
 
-def run_bench(config: BenchConfig, resume: bool = False, progress: bool = True) -> list[dict]:
+def run_bench(
+    config: BenchConfig, resume: bool = False, progress: bool = True, viewer=None
+) -> list[dict]:
     """Run the grid, saving each run as it finishes, then write the tables from all the saved
     runs; return them in the grid's order (as ``run_scenario`` returns them, the trajectories
     read back from their TUM files).
@@ -127,6 +142,8 @@ def run_bench(config: BenchConfig, resume: bool = False, progress: bool = True) 
     ``resume``: keep the runs already saved in ``config.out`` (their settings must be this
     config's, else :class:`~slamgym.evaluation.bench_runs.ResumeError`) and run only the rest;
     without it the bench starts over. Ctrl-C stops the workers and raises KeyboardInterrupt.
+    ``viewer``: a :class:`~slamgym.evaluation.viewer.RerunLog` the run is logged to; only for
+    a grid of one run, not on Ray (it runs in this process).
     """
     from slamgym.envs.scenarios import get_scenario
     from slamgym.evaluation import bench_runs
@@ -151,7 +168,7 @@ def run_bench(config: BenchConfig, resume: bool = False, progress: bool = True) 
     start = time.perf_counter()
     bar = GridProgress(expected, len(finished), len(grid), enabled=progress)
     try:
-        with contextlib.closing(run_grid(jobs, workers, bar, config.ray)) as runs:
+        with contextlib.closing(run_grid(jobs, workers, bar, config.ray, viewer)) as runs:
             for _, result in runs:
                 bench_runs.save_run(out, config, result)
     finally:

@@ -61,13 +61,20 @@ class GridProgress:
 
 
 def run_grid(
-    jobs: Sequence[tuple], workers: int, progress: GridProgress, ray: str | None = None
+    jobs: Sequence[tuple],
+    workers: int,
+    progress: GridProgress,
+    ray: str | None = None,
+    viewer=None,
 ) -> Iterator[tuple[int, dict]]:
     """``bench.run_scenario(*job)`` for every job, yielding ``(index, result)`` as each ends.
 
     ``workers`` > 1: a process pool; ``ray``: Ray tasks ("local" starts a Ray here, else a
     cluster address). Close the iterator (or let it raise) to stop: workers are terminated.
+    ``viewer`` (one job, here): the run's :class:`~slamgym.evaluation.viewer.RerunLog`.
     """
+    if viewer is not None and (ray is not None or len(jobs) > 1):
+        raise ValueError(f"a viewer logs one run in this process, not {len(jobs)} or on Ray")
     if ray is not None:
         from slamgym.evaluation.bench import run_scenario
         from slamgym.evaluation.ray_runner import iter_on_ray
@@ -76,12 +83,12 @@ def run_grid(
             progress.finish(index)
             yield index, result
     elif workers <= 1 or len(jobs) <= 1:
-        yield from _here(jobs, progress)
+        yield from _here(jobs, progress, viewer)
     else:
         yield from _pool(jobs, workers, progress)
 
 
-def _here(jobs, progress) -> Iterator[tuple[int, dict]]:
+def _here(jobs, progress, viewer=None) -> Iterator[tuple[int, dict]]:
     from slamgym.evaluation.bench import run_scenario
 
     for index, job in enumerate(jobs):
@@ -89,7 +96,7 @@ def _here(jobs, progress) -> Iterator[tuple[int, dict]]:
         def on_step(obs, info, index=index):
             progress.advance(index, info["time"])
 
-        result = run_scenario(*job, on_step=on_step)
+        result = run_scenario(*job, on_step=on_step, viewer=viewer)
         progress.finish(index)
         yield index, result
 

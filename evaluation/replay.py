@@ -14,8 +14,11 @@ from pathlib import Path
 from slamgym.evaluation.bench import DELTAS, BenchConfig, episode_result, write_outputs
 
 
-def replay(bag: str | os.PathLike, frontends: tuple[str, ...], progress: bool = True) -> dict:
-    """Run ``frontends`` on ``bag``; a result dict as ``bench.run_scenario`` returns."""
+def replay(
+    bag: str | os.PathLike, frontends: tuple[str, ...], progress: bool = True, viewer=None
+) -> dict:
+    """Run ``frontends`` on ``bag``; a result dict as ``bench.run_scenario`` returns.
+    ``viewer``: a :class:`~slamgym.evaluation.viewer.RerunLog` the replay is logged to."""
     import numpy as np
     from tqdm import tqdm
 
@@ -25,10 +28,14 @@ def replay(bag: str | os.PathLike, frontends: tuple[str, ...], progress: bool = 
     base = BagReplayEnv(bag)
     fes = make_frontends(frontends)  # names, plug-ins included
     env = SlamEvaluation(base, fes, delta_m=DELTAS[0])
+    log = (lambda obs, info: None) if viewer is None else viewer.log
+    if viewer is not None:
+        viewer.attach(env)
     seed = base.bag.metadata.get("seed")
     wall = time.perf_counter()
     try:
         obs, info = env.reset()
+        log(obs, info)
         action = np.zeros(2, np.float32)
         done = False
         with tqdm(
@@ -40,6 +47,7 @@ def replay(bag: str | os.PathLike, frontends: tuple[str, ...], progress: bool = 
         ) as bar:
             while not done:
                 obs, _, terminated, truncated, info = env.step(action)
+                log(obs, info)
                 done = terminated or truncated
                 bar.update(1)
         result = episode_result(env, base.scenario, seed, fes, info, wall)

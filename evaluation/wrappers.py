@@ -131,6 +131,11 @@ class SlamEvaluation(gym.Wrapper):
         gt = Trajectory(stamps, np.asarray(self._gt))
         return gt, {name: Trajectory(stamps, np.asarray(p)) for name, p in self._est.items()}
 
+    def latest_estimates(self) -> dict[str, np.ndarray]:
+        """Every front-end's estimate (odom<-base_link) of the latest observation (the viewer's
+        per-step view; :meth:`trajectories` copies them all)."""
+        return {name: poses[-1] for name, poses in self._est.items() if poses}
+
     def seconds_per_scan(self, name: str) -> float:
         return self._seconds[name] / max(1, len(self._stamps))
 

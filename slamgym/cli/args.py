@@ -78,6 +78,16 @@ def positive_float(text: str) -> float:
     return value
 
 
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number >= 1")
+    return value
+
+
 def fraction(text: str) -> float:
     try:
         value = float(text)
@@ -165,6 +175,38 @@ def add_navigation_env(p: argparse.ArgumentParser) -> None:
         help="front-end for --pose-source slam: a name as --frontends takes (wheel)",
     )
     p.add_argument("--seed", type=int, default=0, help="seed (0)")
+
+
+def add_rerun(p: argparse.ArgumentParser) -> None:
+    """``--rerun [FILE]`` and ``--rerun-every N``: the run in the Rerun 3D viewer."""
+    p.add_argument(
+        "--rerun",
+        nargs="?",
+        const="",
+        metavar="FILE",
+        help="log the scans, the ground truth, the front-ends' trajectories and loop closures "
+        "to the Rerun 3D viewer (extra 'viewer'): saved to FILE (.rrd; open it with `rerun "
+        "FILE`), or without FILE to a viewer spawned here (needs a display); put it after the "
+        "positional arguments or write --rerun=FILE",
+    )
+    p.add_argument(
+        "--rerun-every",
+        type=positive_int,
+        default=10,
+        metavar="N",
+        help="with --rerun: log every Nth LiDAR scan (10: one per simulated second); the "
+        "poses and trajectories are logged at every step",
+    )
+
+
+def open_viewer(args: argparse.Namespace, name: str):
+    """The :class:`~slamgym.evaluation.viewer.RerunLog` that ``--rerun`` asks for, else None;
+    rerun is imported only then. Raises ``ViewerError`` when it cannot be opened."""
+    if args.rerun is None:
+        return None
+    from slamgym.evaluation.viewer import RerunLog
+
+    return RerunLog(args.rerun or None, every=args.rerun_every, name=name)
 
 
 def navigation_env_kwargs(args: argparse.Namespace) -> dict:

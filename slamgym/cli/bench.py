@@ -13,8 +13,10 @@ from slamgym.cli.args import (
     add_frontends,
     add_laps_and_seed,
     add_profile,
+    add_rerun,
     add_scenarios,
     add_variation,
+    open_viewer,
     seed_list,
     would_overwrite,
 )
@@ -67,6 +69,7 @@ def add_parser(sub) -> None:
         help="run the scenario x seed grid as Ray tasks: a local Ray without ADDRESS (or the "
         "cluster in $RAY_ADDRESS), 'auto' or 'ray://host:10001' for a cluster (extra 'ray')",
     )
+    add_rerun(p)  # one scenario and one seed only, not on Ray
     p.set_defaults(func=run)
 
 
@@ -75,6 +78,9 @@ def run(args: argparse.Namespace) -> int:
     from slamgym.evaluation.bench import BenchConfig, format_tables, run_bench
 
     out = Path(args.out)
+    if args.rerun is not None and (error := _viewer_misuse(args)):
+        print(f"slamgym bench: error: {error}", file=sys.stderr)
+        return 1
     if not args.resume:
         if would_overwrite(out / "results.json", args.force):
             return 1
@@ -99,11 +105,16 @@ def run(args: argparse.Namespace) -> int:
         variation=args.variation,
     )
     grid = [(s, seed) for s in config.scenarios for seed in config.seed_list]
+    try:
+        viewer = open_viewer(args, f"bench {grid[0][0]} seed {grid[0][1]}")
+    except RuntimeError as exc:  # ViewerError: no display, no rerun-sdk
+        print(f"slamgym bench: error: {exc}", file=sys.stderr)
+        return 1
     start = time.perf_counter()
     previous = signal.signal(signal.SIGTERM, _interrupt)  # `kill` stops as Ctrl-C does
     try:
         reused = len(bench_runs.finished_runs(out, config, grid)) if args.resume else 0
-        results = run_bench(config, resume=args.resume)
+        results = run_bench(config, resume=args.resume, viewer=viewer)
     except bench_runs.ResumeError as exc:
         print(f"slamgym bench: error: {exc}", file=sys.stderr)
         return 1
@@ -115,6 +126,8 @@ def run(args: argparse.Namespace) -> int:
         raise
     finally:
         signal.signal(signal.SIGTERM, previous)
+        if viewer is not None:
+            viewer.close()
     wall = time.perf_counter() - start
     records = [r for res in results for r in res["records"]]
     print("\n" + format_tables(records))
@@ -127,6 +140,19 @@ def run(args: argparse.Namespace) -> int:
         + f"; results in {out}/"
     )
     return 0
+
+
+def _viewer_misuse(args) -> str | None:
+    """Why --rerun cannot be used with these options, else None."""
+    seeds = args.seeds or [args.seed]
+    if len(args.scenarios) != 1 or len(seeds) != 1:
+        return (
+            f"--rerun logs one run: pass one scenario and one seed (got --scenarios "
+            f"{','.join(args.scenarios)} and seed(s) {','.join(map(str, seeds))})"
+        )
+    if args.ray is not None:
+        return "--rerun logs the run in this process; it cannot be combined with --ray"
+    return None
 
 
 def _resume_hint(config, grid) -> str:

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from slamgym.cli.args import add_frontends, would_overwrite
+from slamgym.cli.args import add_frontends, add_rerun, open_viewer, would_overwrite
 
 
 def add_parser(sub) -> None:
@@ -21,6 +21,7 @@ def add_parser(sub) -> None:
     p.add_argument("--out", help="also write results.json/.csv/.md, TUM files and plots here")
     p.add_argument("--force", action="store_true", help="overwrite results already in --out")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_rerun(p)
     p.set_defaults(func=run)
 
 
@@ -32,10 +33,18 @@ def run(args: argparse.Namespace) -> int:
     if args.out and would_overwrite(Path(args.out) / "results.json", args.force):
         return 1
     try:
-        result = replay(args.bag, tuple(args.frontends), progress=not args.quiet)
+        viewer = open_viewer(args, f"replay {Path(args.bag).name}")
+    except RuntimeError as exc:  # ViewerError: no display, no rerun-sdk
+        print(f"slamgym replay: error: {exc}", file=sys.stderr)
+        return 1
+    try:
+        result = replay(args.bag, tuple(args.frontends), progress=not args.quiet, viewer=viewer)
     except BagError as exc:
         print(f"slamgym replay: error: {exc}", file=sys.stderr)
         return 1
+    finally:
+        if viewer is not None:
+            viewer.close()
     print("\n" + format_tables(result["records"]))
     print(
         f"\n{result['sim_seconds']:.0f} s of {args.bag} replayed in {result['wall_seconds']:.0f} s"
@@ -43,4 +52,6 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         write_replay_outputs(args.out, result, tuple(args.frontends))
         print(f"results in {args.out}/")
+    if viewer is not None:
+        print(f"{viewer.scans} scans logged" + (f" to {args.rerun}" if args.rerun else ""))
     return 0
