@@ -1,6 +1,6 @@
 """SLAM evaluation: trajectories, association, alignment, evo-equal metrics, front-ends, the
 SlamEvaluation wrapper, the benchmark runner (``bench``), front-ends on a recorded bag
-(``replay``) and the simulator's own speed (``bench_sim``)."""
+(``replay``), the simulator's own speed (``bench_sim``) and the 3D viewer (``viewer``, Rerun)."""
 
 
 def __getattr__(name: str):

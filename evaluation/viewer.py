@@ -78,7 +78,7 @@ class RerunLog:
             raise ViewerError(
                 "the 3D viewer needs rerun-sdk: pip install 'slamgym[viewer]'"
             ) from None
-        self.rr, self.every, self.path = rr, int(every), path
+        self.rr, self.every = rr, int(every)
         self.rec = rr.RecordingStream("slamgym", recording_id=None)
         if name:
             self.rec.send_recording_name(str(name))
@@ -88,11 +88,11 @@ class RerunLog:
             self.rec.spawn()
         self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         self.rec.log("world/robot", rr.TransformAxes3D(0.5), static=True)
-        self.rec.log(
-            "world/robot/body",
-            rr.Boxes3D(centers=[0.1, 0.0, 0.25], half_sizes=[0.45, 0.38, 0.2], colors=[200] * 3),
-            static=True,
+        self.rec.log("world/scan", rr.Points3D.from_fields(radii=[0.02]), static=True)
+        body = rr.Boxes3D(  # a rough outline of the robot around base_link (the driven axle)
+            centers=[0.1, 0.0, 0.25], half_sizes=[0.45, 0.38, 0.2], colors=[(200, 200, 200)]
         )
+        self.rec.log("world/robot/body", body, static=True)
         self.env = None
         self.scans = 0  # scans logged so far
         self._count = 0
@@ -101,7 +101,6 @@ class RerunLog:
         self._strips: dict[str, list] = {}
         self._closures: dict[str, int] = {}
         self._world_odom: dict[str, np.ndarray] = {}
-        self._colors: dict[str, tuple] = {}
 
     # --- the hooks ------------------------------------------------------------------------
     def attach(self, env):
@@ -150,14 +149,15 @@ class RerunLog:
     def _grow(self, name: str, T: np.ndarray, color: tuple) -> None:
         # the strip's current piece, logged whole: at most PIECE points a step
         strip = self._strips.setdefault(name, [0, []])  # [piece index, its points]
-        if len(strip[1]) == PIECE:  # full: the next piece starts at this one's last point
+        new = not strip[1] or len(strip[1]) == PIECE
+        if strip[1] and new:  # full: the next piece starts at this one's last point
             strip[0], strip[1] = strip[0] + 1, strip[1][-1:]
         strip[1].append(T[:3, 3].astype(np.float32))
-        piece, points = strip[0], np.asarray(strip[1])
-        self.rec.log(
-            f"world/trajectory/{self._part(name)}/{piece}",
-            self.rr.LineStrips3D([points], colors=[color], radii=[0.03]),
-        )
+        path = f"world/trajectory/{self._part(name)}/{strip[0]}"
+        LineStrips3D = self.rr.LineStrips3D
+        if new:  # its colour and width once: converting them is most of a log call's time
+            self.rec.log(path, LineStrips3D.from_fields(colors=[color], radii=[0.03]), static=True)
+        self.rec.log(path, LineStrips3D.from_fields(strips=[np.asarray(strip[1])]))
 
     def _log_scan(self, obs: dict, T: np.ndarray) -> None:
         u = self.env.unwrapped
@@ -166,7 +166,7 @@ class RerunLog:
         T_wl = T @ np.asarray(u.extrinsics["lidar"], dtype=float)
         world = (pts @ T_wl[:3, :3].T + T_wl[:3, 3]).astype(np.float32)
         colors = self._scan_colors(obs, ranges, world)
-        self.rec.log("world/scan", self.rr.Points3D(world, colors=colors, radii=[0.02]))
+        self.rec.log("world/scan", self.rr.Points3D.from_fields(positions=world, colors=colors))
         self.scans += 1
 
     @staticmethod

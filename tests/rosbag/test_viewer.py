@@ -14,6 +14,11 @@ from slamgym.frontend import Frontend
 from slamgym.trajectory import read_tum
 
 
+def _timed(rows: dict, entity: str) -> list[dict]:
+    """An entity's rows on the sim-time timeline (not its static ones: colour, width)."""
+    return [r for r in rows[entity] if "sim_time" in r]
+
+
 def _strip(rows: dict, prefix: str) -> np.ndarray:
     """A trajectory's points as last logged, its pieces joined (each starts at the last's end)."""
     pieces = sorted(
@@ -35,7 +40,7 @@ def test_replay_writes_a_recording_of_the_run(recorded, tmp_path, read_rrd, caps
     rows = read_rrd(out)
 
     # the robot's ground-truth pose at every observation, on the sim-time timeline
-    poses = [r for r in rows["/world/robot"] if "Transform3D:translation" in r]
+    poses = _timed(rows, "/world/robot")
     assert len(poses) == len(log)
     for row, (_, info) in zip(poses, log):
         assert abs(row["sim_time"] - info["time"]) < 1e-6
@@ -44,7 +49,7 @@ def test_replay_writes_a_recording_of_the_run(recorded, tmp_path, read_rrd, caps
         np.testing.assert_allclose(row["Transform3D:mat3x3"][0], T[:3, :3].T.ravel(), atol=1e-6)
 
     # the scans: every 7th, in the world frame, one point per return, coloured
-    frames = rows["/world/scan"]
+    frames = _timed(rows, "/world/scan")
     assert len(frames) == scans
     for k, frame in enumerate(frames):
         obs, info = log[k * every]
@@ -67,7 +72,7 @@ def test_replay_writes_a_recording_of_the_run(recorded, tmp_path, read_rrd, caps
     gt = _strip(rows, "/world/trajectory/ground_truth")
     want = np.array([info["ground_truth"]["pose"][:3, 3] for _, info in log])
     np.testing.assert_allclose(gt, want, atol=1e-5)
-    assert len(rows["/world/trajectory/ground_truth/0"]) == min(PIECE, len(log))
+    assert len(_timed(rows, "/world/trajectory/ground_truth/0")) == min(PIECE, len(log))
     # the estimate (odom<-base_link, as scored) put in the world at the start pose
     estimate = read_tum(res / "Ramp30" / "wheel.tum")
     start = log[0][1]["ground_truth"]["pose"]
