@@ -52,11 +52,13 @@ def replay(
     frontends: tuple[str, ...],
     progress: bool = True,
     layout=None,
+    viewer=None,
 ) -> dict:
     """Run ``frontends`` on ``bag`` (read with ``layout``, a BagLayout, when given or when the
     bag is not slamgym's); a result dict as ``bench.run_scenario`` returns, plus ``bag`` and
     ``skipped`` (name -> the observation keys it lacked). Raises :class:`NothingToRunError` when
-    every front-end is skipped."""
+    every front-end is skipped. ``viewer``: a :class:`~slamgym.evaluation.viewer.RerunLog` the
+    replay is logged to."""
     import numpy as np
     from tqdm import tqdm
 
@@ -75,11 +77,15 @@ def replay(
         base.close()
         raise
     env = SlamEvaluation(base, fes, delta_m=DELTAS[0])
+    log = (lambda obs, info: None) if viewer is None else viewer.log
+    if viewer is not None:
+        viewer.attach(env)
     meta = getattr(base.bag, "metadata", {})
     seed = meta.get("seed")
     wall = time.perf_counter()
     try:
         obs, info = env.reset()
+        log(obs, info)
         action = np.zeros(2, np.float32)
         done = False
         total = base.bag.n_scans if not base.foreign else base.bag.n_clouds
@@ -88,6 +94,7 @@ def replay(
         ) as bar:
             while not done:
                 obs, _, terminated, truncated, info = env.step(action)
+                log(obs, info)
                 done = terminated or truncated
                 bar.update(1)
         result = episode_result(env, base.scenario, seed, fes, info, wall)

@@ -163,6 +163,11 @@ class SlamEvaluation(gym.Wrapper):
         """``{name: why}`` of the front-ends whose update raised in this episode."""
         return dict(self._failed)
 
+    def latest_estimates(self) -> dict[str, np.ndarray]:
+        """Every front-end's estimate (odom<-base_link) of the latest observation (the viewer's
+        per-step view; :meth:`trajectories` copies them all)."""
+        return {name: poses[-1] for name, poses in self._est.items() if poses}
+
     def seconds_per_scan(self, name: str) -> float:
         calls = len(self._est[name]) + (name in self._failed)
         return self._seconds[name] / max(1, calls)

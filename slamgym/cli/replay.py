@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from slamgym.cli.args import add_frontends, would_overwrite
+from slamgym.cli.args import add_frontends, add_rerun, open_viewer, would_overwrite
 
 LAYOUT_OPTIONS = (
     "lidar_topic",
@@ -88,6 +88,7 @@ def add_parser(sub) -> None:
         default="start",
         help="what a cloud's stamp marks when its points have no time field (start)",
     )
+    add_rerun(p)
     p.set_defaults(func=run)
 
 
@@ -132,10 +133,20 @@ def run(args: argparse.Namespace) -> int:
         print(f"slamgym replay: error: {exc}", file=sys.stderr)
         return 2
     try:
-        result = replay(args.bag, tuple(args.frontends), progress=not args.quiet, layout=layout)
+        viewer = open_viewer(args, f"replay {Path(args.bag).name}")
+    except RuntimeError as exc:  # ViewerError: no display, no rerun-sdk
+        print(f"slamgym replay: error: {exc}", file=sys.stderr)
+        return 1
+    try:
+        result = replay(
+            args.bag, tuple(args.frontends), progress=not args.quiet, layout=layout, viewer=viewer
+        )
     except (BagError, NothingToRunError) as exc:
         print(f"slamgym replay: error: {exc}", file=sys.stderr)
         return 1
+    finally:
+        if viewer is not None:
+            viewer.close()
     if result["skipped"]:
         print(skip_message(result["skipped"]), file=sys.stderr)
     print("\n" + format_tables(result["records"]))
@@ -147,4 +158,6 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         write_replay_outputs(args.out, result, tuple(args.frontends))
         print(f"results in {args.out}/")
+    if viewer is not None:
+        print(f"{viewer.scans} scans logged" + (f" to {args.rerun}" if args.rerun else ""))
     return 0
