@@ -11,8 +11,9 @@ and turns.
 
 At an attempt waypoint (the 30° ramp deck) it drives straight at it; when the robot has stopped
 making progress for ``stall_time_s`` it gives up, reverses to the previous waypoint and carries
-on to the next one. Whether the robot makes it up is decided by the physics (friction, weight,
-motor torque), never by this driver.
+on to the next one (the detour, ``spec.detours``); when it gets up, it drives on from the deck
+to the waypoint after the detour. Whether the robot makes it up is decided by the physics
+(friction, weight, motor torque), never by this driver.
 """
 
 from __future__ import annotations
@@ -47,6 +48,7 @@ class RouteFollower:
         self.env = env
         self.route = np.asarray(env.route, dtype=float)
         self.attempts = set(spec.attempts)
+        self.detours = set(spec.detours)
         self.lookahead = lookahead_m
         self._given = (cruise_speed, max_accel, max_angular_accel)
         self.max_angular_speed = max_angular_speed
@@ -146,7 +148,10 @@ class RouteFollower:
         if np.linalg.norm(xy - target_xy) < 1.0:  # made it: carry on along the route
             self.attempt_log[-1].update(end_time=now, reached=True)
             self.mode = "follow"
-            self._advance()
+            self._leg_start = target_xy.copy()  # on from the deck, past the detour
+            self.target += 1
+            while self.target % len(self.route) in self.detours:
+                self.target += 1
             return self._command(xy, yaw, now)
         self._history.append((now, xy.copy()))
         while self._history and now - self._history[0][0] > self.stall_time:

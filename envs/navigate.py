@@ -12,7 +12,9 @@ from gymnasium.utils import seeding
 
 from slamgym import constants as C
 from slamgym.envs.collision import CollisionTest, RobotFootprint
-from slamgym.envs.free_space import FreeSpace, draw_task, scenario_free_space
+from slamgym.envs.conditions import edits_scene
+from slamgym.envs.free_space import FreeSpace, build_free_space, draw_task, scenario_free_space
+from slamgym.envs.scene_edits import flat_model
 from slamgym.envs.sensor_rig import SensorRig
 from slamgym.envs.sim import HallSim, parse_start_pose, pose_matrix, tipped_over
 from slamgym.envs.variation import Variation, draw_episode, variation_profile
@@ -117,7 +119,9 @@ class NavigateEnv(gym.Env):
     uneven floor, and with ``pose_source="slam"`` its own LiDAR and IMU errors; the laser scan
     itself is nominal, cast against the same floor),
     ``variation`` (``"seeded"``: the people start anywhere on their loops and walk at 0.93 …
-    1.07 × 0.8 m/s, see SlamEnv; ``"none"``: the scenario's walks; ``episode_draws``).
+    1.07 × 0.8 m/s, see SlamEnv; ``"none"``: the scenario's walks; ``episode_draws``), and
+    SlamEnv's scenario conditions (``pedestrians``, ``pedestrian_speed``, ``zone_friction``,
+    ``ramp_angle``, ``corridor_length``; the goals are drawn in the changed scene's free space).
 
     **Version history**: v0, first release; the realism profile (default ``"realistic"``); the
     seeded variation of the people's walks (default ``"seeded"``).
@@ -145,6 +149,11 @@ class NavigateEnv(gym.Env):
         render_mode: str | None = None,
         profile: str | Realism = "realistic",
         variation: str | Variation = "seeded",
+        pedestrians: int | None = None,
+        pedestrian_speed: float | None = None,
+        zone_friction: float | None = None,
+        ramp_angle: float | None = None,
+        corridor_length: float | None = None,
     ) -> None:
         self.realism = realism_profile(profile)
         self.variation = variation_profile(variation)
@@ -170,7 +179,13 @@ class NavigateEnv(gym.Env):
             isinstance(scan_noise_std, int | float) and scan_noise_std >= 0
         ):
             raise ValueError(f"scan_noise_std = {scan_noise_std!r}; expected a number >= 0 (m)")
-        self.sim = sim = HallSim(scenario, floor=self.realism.floor)
+        conditions = {
+            "pedestrians": pedestrians, "pedestrian_speed": pedestrian_speed,
+            "zone_friction": zone_friction, "ramp_angle": ramp_angle,
+            "corridor_length": corridor_length,
+        }  # fmt: skip
+        self.sim = sim = HallSim(scenario, floor=self.realism.floor, conditions=conditions)
+        self.conditions = dict(sim.conditions)
         self.render_mode = render_mode
         self.goal_distance = (lo, hi)
         self.goal_tolerance = float(goal_tolerance)
@@ -207,9 +222,12 @@ class NavigateEnv(gym.Env):
         self.footprint = RobotFootprint(m, sim.base_body)
         self.robot_centre = self.footprint.centre  # in base_link, m
         self.robot_radius = self.footprint.radius
-        self.free_space: FreeSpace = scenario_free_space(
-            sim.scenario.scene, round(self.robot_radius + SPAWN_MARGIN, 3)
-        )
+        clearance = round(self.robot_radius + SPAWN_MARGIN, 3)
+        if edits_scene(self.conditions):  # another scene: its own free space (not cached)
+            flat = flat_model(sim.scenario, self.conditions)
+            self.free_space: FreeSpace = build_free_space(flat, clearance)
+        else:
+            self.free_space = scenario_free_space(sim.scenario.scene, clearance)
         self.free_cells = self.free_space.cell_centres()
         lidar = LidarConfig()
         self.scan = LaserScan(

@@ -16,8 +16,10 @@ import numpy as np
 from numba import njit
 
 from slamgym import constants as C
+from slamgym.envs.conditions import check_conditions, conditioned_spec, edits_scene
 from slamgym.envs.pedestrians import Pedestrians
 from slamgym.envs.scenarios import get_scenario
+from slamgym.envs.scene_edits import edit_scene
 from slamgym.envs.uneven_floor import uneven_floor_model
 from slamgym.paths import asset_path
 from slamgym.physics import PhysicsCheck, check_physics, warning_counts
@@ -43,16 +45,27 @@ class HallSim:
 
     ``floor``: a :class:`~slamgym.realism.FloorRealism` that is uneven turns the scene's flat
     floor pieces into height fields of one uneven floor (:mod:`slamgym.envs.uneven_floor`).
+    ``conditions``: the scenario's conditions (keyword -> value, :mod:`slamgym.envs.conditions`;
+    ``conditions`` holds the checked ones that change it, ``scenario`` the spec they make).
     """
 
-    def __init__(self, scenario: str, floor: FloorRealism | None = None) -> None:
-        self.scenario = get_scenario(scenario)
+    def __init__(
+        self, scenario: str, floor: FloorRealism | None = None, conditions: dict | None = None
+    ) -> None:
+        self.conditions = check_conditions(scenario, conditions or {})
+        self.scenario = conditioned_spec(get_scenario(scenario), self.conditions)
         path = asset_path(self.scenario.scene)
+        scene = path
+        if edits_scene(self.conditions):
+            scene = mujoco.MjSpec.from_file(str(path))
+            edit_scene(scene, self.scenario, self.conditions)
         self.floor = None
         if floor is not None and floor.uneven:
-            self.model, self.floor = uneven_floor_model(path, floor)
-        else:
+            self.model, self.floor = uneven_floor_model(scene, floor)
+        elif scene is path:
             self.model = mujoco.MjModel.from_xml_path(str(path))
+        else:
+            self.model = scene.compile()
         self.data = mujoco.MjData(self.model)
         self._check = PhysicsCheck(self.data)
         if abs(self.model.opt.timestep - C.PHYSICS_TIMESTEP) > 1e-12:

@@ -93,7 +93,31 @@ class SlamEnv(gym.Env):
     4096), ``camera_config`` (:class:`CameraConfig`), ``lidar_threads`` (Embree threads, 1),
     ``render_mode`` (``"rgb_array"``: a chase view), ``profile`` (``"realistic"``, the default,
     ``"ideal"`` or a :class:`~slamgym.realism.Realism`), ``variation`` (``"seeded"``, the
-    default, ``"none"`` or a :class:`~slamgym.envs.variation.Variation`).
+    default, ``"none"`` or a :class:`~slamgym.envs.variation.Variation`), and the scenario
+    conditions below.
+
+    **Scenario conditions** (:mod:`slamgym.envs.conditions`; ``None``, the default, and the
+    scenario's own value leave it bit for bit as registered; ``env.unwrapped.conditions`` holds
+    those that changed it):
+
+    =====================  =========================================  ===========  ========
+    keyword                what, scenario (its own value)             range        unit
+    =====================  =========================================  ===========  ========
+    ``pedestrians``        people walking, Dynamic (3)                0 … 8 (int)  people
+    ``pedestrian_speed``   every walker's speed, Dynamic (0.8)        0.1 … 2.5    m/s
+    ``zone_friction``      the slippery zone's sliding friction        0.01 … 1.5   –
+                           coefficient, SlipperyZone (0.08)
+    ``ramp_angle``         the ramp's slopes, Ramp15 (15), Ramp30 (30)  5 … 40       deg
+    ``corridor_length``    the mirrored walls' length,                 5 … 30       m
+                           SymmetricCorridor (25)
+    =====================  =========================================  ===========  ========
+
+    A ramp of another angle keeps its deck (0.55 m high, 3 m long) and moves its feet; Ramp15's
+    lap drives straight over it (where the robot cannot climb it pushes until truncated),
+    Ramp30's lap attempts it and takes the detour when it fails, drives on down the far slope
+    when it makes it. Walkers beyond three walk the loops of ``dynamic.MORE_PEDESTRIANS``. The
+    seeded variation scales the walking speed as it does the scenario's. A value of the wrong
+    type, out of range or for a scenario without that thing raises ``ValueError`` naming it.
 
     **Realism**: with the realistic profile every episode drives another unit of the robot:
     its VLP-16's per-laser origin heights (corrected by the driver, as a real one does) and
@@ -134,7 +158,8 @@ class SlamEnv(gym.Env):
     ``route[0]`` facing ``route[1]`` (moved by the start offset drawn by the variation).
 
     **Version history**: v0, first release; the realism profile (default ``"realistic"``); the
-    seeded variation (default ``"seeded"``; ``"none"`` is the run before it).
+    seeded variation (default ``"seeded"``; ``"none"`` is the run before it); the scenario
+    conditions (defaults: the scenarios as they were).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -153,6 +178,11 @@ class SlamEnv(gym.Env):
         render_mode: str | None = None,
         profile: str | Realism = "realistic",
         variation: str | Variation = "seeded",
+        pedestrians: int | None = None,
+        pedestrian_speed: float | None = None,
+        zone_friction: float | None = None,
+        ramp_angle: float | None = None,
+        corridor_length: float | None = None,
     ) -> None:
         get_scenario(scenario)  # an unknown name fails before anything is built
         if not (isinstance(laps, int | float) and math.isfinite(laps) and laps > 0):
@@ -163,8 +193,14 @@ class SlamEnv(gym.Env):
         self.variation = variation_profile(variation)
         self.laps = float(laps)
         self.render_mode = render_mode
-        self.sim = HallSim(scenario, floor=self.realism.floor)
+        conditions = {
+            "pedestrians": pedestrians, "pedestrian_speed": pedestrian_speed,
+            "zone_friction": zone_friction, "ramp_angle": ramp_angle,
+            "corridor_length": corridor_length,
+        }  # fmt: skip
+        self.sim = HallSim(scenario, floor=self.realism.floor, conditions=conditions)
         self.spec_data = self.sim.scenario
+        self.conditions = dict(self.sim.conditions)
         lidar_cfg = lidar or LidarConfig()
         if lidar_noise_std is not None:
             lidar_cfg = LidarConfig(**{**lidar_cfg.__dict__, "range_noise_std": lidar_noise_std})
@@ -247,7 +283,8 @@ class SlamEnv(gym.Env):
             self.sim.set_tyres(self.unit.wheel_radius_m, self.unit.contact_offset_m)
         self.sensors.set_unit(self.realism, self.unit)
         self.sim.reset(start[0], start[1], yaw)
-        self._tracker = RouteTracker(self.route, self.spec_data.attempts, self.laps)
+        spec = self.spec_data
+        self._tracker = RouteTracker(self.route, spec.attempts, self.laps, detours=spec.detours)
         self._steps = 0
         self._progress = self._tracker.progress_m(start)
         obs, frames = self.sensors.reset(self.np_random)

@@ -45,14 +45,16 @@ def _rect(g) -> tuple[float, float, float, float]:
     return x - hx, x + hx, y - hy, y + hy
 
 
-def uneven_floor_model(scene_path: str, floor: FloorRealism) -> tuple[mujoco.MjModel, FloorField]:
-    """The scene's model with its floor pieces as height fields of one uneven floor, and that
-    floor. Raises ``ValueError`` when the scene has no floor piece or a piece's edges are not
-    on the floor's grid."""
-    spec = mujoco.MjSpec.from_file(str(scene_path))
+def uneven_floor_model(
+    scene: str | mujoco.MjSpec, floor: FloorRealism
+) -> tuple[mujoco.MjModel, FloorField]:
+    """The scene's model (``scene``: its file, or its MjSpec, which this changes) with its floor
+    pieces as height fields of one uneven floor, and that floor. Raises ``ValueError`` when the
+    scene has no floor piece or a piece's edges are not on the floor's grid."""
+    spec = scene if isinstance(scene, mujoco.MjSpec) else mujoco.MjSpec.from_file(str(scene))
     pieces = floor_pieces(spec)
     if not pieces:
-        raise ValueError(f"{scene_path}: no floor plane or flush floor box to make uneven")
+        raise ValueError(f"{scene}: no floor plane or flush floor box to make uneven")
     rects = np.array([_rect(g) for g in pieces])
     field = din18202_floor(
         float(rects[:, 0].min()), float(rects[:, 2].min()),

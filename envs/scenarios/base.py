@@ -28,7 +28,9 @@ class ScenarioSpec:
     ``route[1]`` and a lap ends back at ``route[0]``. Indices in ``attempts`` mark waypoints the
     driver tries to reach but may not (the 30 deg ramp deck): the driver heads for it, and once
     it stops making progress it reverses to the previous waypoint and carries on to the next.
-    Attempt waypoints are not lap gates.
+    Attempt waypoints are not lap gates. Indices in ``detours`` (after an attempt) are driven
+    only when the attempt fails: a driver that makes it drives from the attempt waypoint
+    straight to the waypoint after them, and the lap's bookkeeping lets it skip their gates.
     """
 
     name: str  # command-line name and id stem: "Static" -> slamgym/Static-v0
@@ -39,6 +41,7 @@ class ScenarioSpec:
     table_distance_m: float  # seed Table 3.2, two laps
     pedestrians: tuple[PedestrianLoop, ...] = ()
     attempts: tuple[int, ...] = ()
+    detours: tuple[int, ...] = ()
     cruise_speed: float = 0.8  # m/s, the route follower's speed on straights
     extra: dict = field(
         default_factory=dict

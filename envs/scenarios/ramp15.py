@@ -2,30 +2,32 @@
 
 "A 15-degree ramp was added as a sloped plane [...] placed on the main navigation path of the
 robot. The robot ascended and descended this ramp during the sequence". The ramp
-(``assets/add_ramp15.xml``: ``ramp_up``, ``ramp_deck``, ``ramp_down``) lies on the central
-aisle's eastbound lane y = -2.5, heading +x: foot at x = -3.553, deck 0.55 m high from
-x = -1.5 to 1.5, far foot at x = 3.553, 2.5 m wide, friction 0.8.
+(``assets/add_ramp15.xml``: ``ramp_up``, ``ramp_deck``, ``ramp_down``; geometry in
+:mod:`.ramp_geometry`) lies on the central aisle's eastbound lane y = -2.5, heading +x: foot at
+x = -3.553, deck 0.55 m high from x = -1.5 to 1.5, far foot at x = 3.553, 2.5 m wide, friction
+0.8.
 
 The lap (276.0 m; Table 3.2: 540 m in two laps) is the Static lap with the westbound lane at
 y = 2.0 and one dip to y = 4.0; it goes up, over the deck and down once per lap, with more than
 12 m of straight before the foot and 13 m after the far foot.
+
+:func:`with_slope` is the scenario with another slope (``ramp_angle``, 5 to 40 deg): the same
+lap, the feet further out or closer in (8.2 m of straight before the foot at 5 deg). The driver
+has no fallback here: where the robot cannot climb it pushes against the slope until the
+episode is truncated (Ramp30's lap gives up and takes a detour instead).
 """
 
 from __future__ import annotations
 
-import math
+import dataclasses
 
 from .base import ScenarioSpec
 from .hall_routes import hall_lap
+from .ramp_geometry import foot_x, ramp_extra
 
 SLOPE_DEG = 15.0
-DECK_HEIGHT = 0.55  # m, top of the deck
-DECK_LENGTH = 3.0  # m, along the axis, centred on x = DECK_CENTER_X
-DECK_CENTER_X = 0.0
-AXIS_Y = -2.5  # the ramp's centre line (heading +x)
-WIDTH = 2.5
-FOOT_X = DECK_CENTER_X - DECK_LENGTH / 2 - DECK_HEIGHT / math.tan(math.radians(SLOPE_DEG))
-FAR_FOOT_X = 2 * DECK_CENTER_X - FOOT_X
+FOOT_X = foot_x(SLOPE_DEG)
+FAR_FOOT_X = -FOOT_X
 
 ROUTE = hall_lap(out_y=-2.5, back_y=2.0, turn_x=17.5, north_dips=(4.0, 7.1), south_dips=(7.1, 7.1))
 
@@ -40,17 +42,10 @@ SPEC = ScenarioSpec(
     route=ROUTE,
     table_duration_s=713.49,
     table_distance_m=540.0,
-    extra={
-        "ramp_slope_deg": SLOPE_DEG,
-        "ramp_heading_deg": 0.0,
-        "ramp_axis_start": (FOOT_X, AXIS_Y),  # the foot of the up-slope, on the centre line
-        "foot_x": FOOT_X,
-        "far_foot_x": FAR_FOOT_X,
-        "deck_x_range": (DECK_CENTER_X - DECK_LENGTH / 2, DECK_CENTER_X + DECK_LENGTH / 2),
-        "deck_height": DECK_HEIGHT,
-        "ramp_width": WIDTH,
-        "ramp_friction": 0.8,
-        "ramp_geoms": ("ramp_up", "ramp_deck", "ramp_down"),
-        "drive_over_prefix": "ramp_",  # route clearance ignores the geoms the lap drives over
-    },
+    extra=ramp_extra(SLOPE_DEG),
 )
+
+
+def with_slope(slope_deg: float) -> ScenarioSpec:
+    """Ramp15 with a ramp of ``slope_deg`` degrees (checked by ``slamgym.envs.conditions``)."""
+    return dataclasses.replace(SPEC, extra=ramp_extra(float(slope_deg)))

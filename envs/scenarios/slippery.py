@@ -11,10 +11,14 @@ The lap (299.6 m; Table 3.2: 589 m in two laps) is the Static layout with centra
 y = +-1.5 and all four inner dips deepened to |y| = 3.5. Inside the zone it drives both central
 lanes, their U-turn at x = 18, the dips between x = 4 and x = 12 (north and south, with their
 corners) and the straight of the east aisle x = 20: about 70 m of straights and turns per lap.
+
+:func:`with_friction` is the scenario with another friction coefficient on the zone
+(``zone_friction``, 0.01 to 1.5; the rest of the floor keeps its 0.9).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import xml.etree.ElementTree as ET
 from importlib.resources import files
 from pathlib import Path
@@ -24,6 +28,8 @@ from .hall_routes import hall_lap
 
 ZONE_FILE = "add_slippery.xml"
 ZONE_GEOM = "slippery_zone"
+#: the zone frictions the scene accepts: near frictionless up to beyond dry rubber on concrete
+FRICTION_RANGE = (0.01, 1.5)
 
 
 def _asset(name: str) -> Path:
@@ -64,3 +70,12 @@ SPEC = ScenarioSpec(
     table_distance_m=589.0,
     extra={"zone_geom": ZONE_GEOM, **read_zone()},
 )
+
+
+def with_friction(friction: float) -> ScenarioSpec:
+    """SlipperyZone with the zone's sliding friction ``friction`` (checked by
+    ``slamgym.envs.conditions``; the torsional and rolling coefficients stay)."""
+    mu = float(friction)
+    full = (mu, *SPEC.extra["zone_friction_full"][1:])
+    extra = {**SPEC.extra, "zone_friction": mu, "zone_friction_full": full}
+    return dataclasses.replace(SPEC, extra=extra)
