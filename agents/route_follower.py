@@ -167,14 +167,20 @@ class RouteFollower:
     def _retreat(self, xy, yaw) -> tuple[float, float]:
         back_to = self._prev()
         d = back_to - xy
-        if np.linalg.norm(d) < 0.5 or np.dot(d, [math.cos(yaw), math.sin(yaw)]) > 0:
+        spur = self._wp(self.target) - back_to
+        # near the start of the spur: a robot the slope turned sideways may face the waypoint
+        # while still on the ramp; it keeps backing off until it is clear of it
+        back_along = np.dot(xy - back_to, spur) <= 0.25 * np.dot(spur, spur)
+        behind = np.dot(d, [math.cos(yaw), math.sin(yaw)]) > 0
+        if np.linalg.norm(d) < 0.5 or (behind and back_along):
             # back at (or behind) the waypoint before the ramp: skip the deck, go on
             self.mode = "follow"
             self.route_skip()
             return 0.0, 0.0
         # drive backwards: point the robot's rear at the waypoint
         alpha = _wrap(math.atan2(d[1], d[0]) - (yaw + math.pi))
-        return -self.reverse_speed, float(np.clip(-1.5 * alpha, -0.5, 0.5))
+        # turning the body by w turns its rear by w too, whichever way it drives
+        return -self.reverse_speed, float(np.clip(1.5 * alpha, -0.5, 0.5))
 
     def route_skip(self) -> None:
         """After a failed attempt the next leg starts from the waypoint before the attempt."""

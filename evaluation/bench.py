@@ -39,6 +39,7 @@ RECORD_FIELDS = (
     "false_closures",  # of those, off the ground truth by > 0.5 m or > 5 deg
     "error",  # why a metric could not be computed (e.g. a path shorter than Δ), else null
 )
+SWEEP_FIELDS = ("sweep", "sweep_value")  # a sweep's records: the condition and its value
 
 
 @dataclass(frozen=True)
@@ -53,10 +54,17 @@ class BenchConfig:
     ray: str | None = None  # run on Ray: "local" starts one here, else a cluster address
     profile: str = "realistic"  # the envs' realism profile (slamgym.realism)
     variation: str = "seeded"  # what a seed varies (slamgym.envs.variation)
+    sweep: str | None = None  # a scenario condition to sweep (slamgym.envs.conditions)
+    sweep_values: tuple = ()  # its values: the grid's third axis
 
     @property
     def seed_list(self) -> tuple[int, ...]:
         return tuple(self.seeds) or (self.seed,)
+
+    def grid(self) -> list[tuple[str, int, dict]]:
+        """Every run: (scenario, seed, conditions), conditions ``{sweep: value}`` or ``{}``."""
+        values = [{self.sweep: v} for v in self.sweep_values] if self.sweep else [{}]
+        return [(s, seed, c) for s in self.scenarios for c in values for seed in self.seed_list]
 
 
 def run_scenario(
@@ -67,12 +75,13 @@ def run_scenario(
     slot: int,
     profile: str = "realistic",
     variation: str = "seeded",
+    conditions: dict | None = None,
     on_step=None,
 ):
-    """One simulation of ``scenario`` (realism ``profile``, seed ``variation``) feeding every
-    front-end (names, made
-    here); picklable results. ``on_step(obs, info)`` sees every step; without it a tqdm bar at
-    ``slot`` shows the run's progress."""
+    """One simulation of ``scenario`` (realism ``profile``, seed ``variation``, scenario
+    ``conditions`` as env keywords) feeding every front-end (names, made here); picklable
+    results. ``on_step(obs, info)`` sees every step; without it a tqdm bar at ``slot`` shows
+    the run's progress."""
     from slamgym.agents.episode import run_route_episode
     from slamgym.envs.scenarios import get_scenario
     from slamgym.evaluation.wrappers import SlamEvaluation
@@ -81,14 +90,17 @@ def run_scenario(
         return SlamEvaluation(env, frontends, delta_m=DELTAS[0])
 
     name = get_scenario(scenario).name
+    conditions = dict(conditions or {})
     wall = time.perf_counter()
+    env_kwargs = {"profile": profile, "variation": variation, **conditions}
     ep = run_route_episode(
-        name, laps, seed, env_kwargs={"profile": profile, "variation": variation},
+        name, laps, seed, env_kwargs=env_kwargs,
         wrap=evaluate, on_step=on_step, progress=on_step is None, desc=f"{name:<18}",
         position=slot,
     )  # fmt: skip
     result = episode_result(ep.env, name, seed, ep.env.frontends, ep.info, wall)
     result["laps_completed"] = ep.laps_completed
+    result["conditions"] = conditions  # as asked (a scenario's own value included)
     for record in result["records"]:
         record["profile"] = profile
     unit = ep.env.unwrapped.unit
@@ -134,19 +146,23 @@ def run_bench(config: BenchConfig, resume: bool = False, progress: bool = True) 
 
     out = Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
-    grid = [(s, seed) for s in config.scenarios for seed in config.seed_list]
+    if config.sweep:
+        from slamgym.evaluation.sweep import check_sweep
+
+        check_sweep(config.scenarios, config.sweep)
+    grid = config.grid()
     if resume:
         finished = bench_runs.finished_runs(out, config, grid)
         bench_runs.remove_temp_files(out)
     else:
         bench_runs.clear_runs(out)
         finished = {}
-    todo = [run for run in grid if run not in finished]
+    todo = [run for i, run in enumerate(grid) if i not in finished]
     jobs = [
-        (s, config.frontends, config.laps, seed, i, config.profile, config.variation)
-        for i, (s, seed) in enumerate(todo)
+        (s, config.frontends, config.laps, seed, i, config.profile, config.variation, cond)
+        for i, (s, seed, cond) in enumerate(todo)
     ]
-    expected = [get_scenario(s).table_duration_s * config.laps / 2.0 for s, _ in todo]
+    expected = [get_scenario(s).table_duration_s * config.laps / 2.0 for s, _, _ in todo]
     workers = max(1, min(config.workers, len(jobs)))
     start = time.perf_counter()
     bar = GridProgress(expected, len(finished), len(grid), enabled=progress)
@@ -156,7 +172,7 @@ def run_bench(config: BenchConfig, resume: bool = False, progress: bool = True) 
                 bench_runs.save_run(out, config, result)
     finally:
         bar.close()
-    results = [bench_runs.load_run(out, bench_runs.run_path(out, s, seed)) for s, seed in grid]
+    results = [bench_runs.load_run(out, bench_runs.run_path(out, *run)) for run in grid]
     write_tables(out, config, results, time.perf_counter() - start)
     return results
 
@@ -178,18 +194,23 @@ def write_outputs(out: Path, config: BenchConfig, results: list[dict], wall: flo
 def write_tables(out: Path, config: BenchConfig, results: list[dict], wall: float) -> None:
     """results.json/.csv/.md, config.json, the error plot and (several seeds) the statistics
     over all ``results``."""
+    from slamgym.evaluation import sweep
     from slamgym.evaluation.statistics import seed_statistics
 
-    records = [
-        {k: _plain(r.get(k)) for k in RECORD_FIELDS} for res in results for r in res["records"]
-    ]
-    stats = seed_statistics(records)  # over the seeds; nothing with one seed
-    _atomic_write(out / "results.json", json.dumps(records + stats.records(), indent=2))
-    csv = [",".join(RECORD_FIELDS)] + [
-        ",".join("" if r[k] is None else str(r[k]) for k in RECORD_FIELDS) for r in records
+    fields = RECORD_FIELDS + (SWEEP_FIELDS if config.sweep else ())
+    records = table_records(config, results)
+    if config.sweep:  # the sweep's own statistics, per value: seed_statistics would pool them
+        extra = sweep.sweep_records(config, results, records)
+        more_md = "\n\n" + sweep.markdown(config, extra)
+    else:
+        stats = seed_statistics(records)  # over the seeds; nothing with one seed
+        extra, more_md = stats.records(), stats.markdown()
+    _atomic_write(out / "results.json", json.dumps(records + extra, indent=2))
+    csv = [",".join(fields)] + [
+        ",".join("" if r[k] is None else str(r[k]) for k in fields) for r in records
     ]
     _atomic_write(out / "results.csv", "\n".join(csv) + "\n")
-    _atomic_write(out / "results.md", markdown_tables(records, config) + stats.markdown() + "\n")
+    _atomic_write(out / "results.md", markdown_tables(records, config) + more_md + "\n")
     resolved = {
         "bench": asdict(config),
         "deltas_m": DELTAS,
@@ -201,6 +222,7 @@ def write_tables(out: Path, config: BenchConfig, results: list[dict], wall: floa
                 "laps_completed": res["laps_completed"],
                 "unit": res.get("unit"),  # the robot's drawn calibration (realistic profile)
                 "draws": res.get("draws"),  # its start offset, driver and walks (variation)
+                "conditions": res.get("conditions") or {},  # the swept scenario condition
             }
             for res in results
         },
@@ -212,7 +234,26 @@ def write_tables(out: Path, config: BenchConfig, results: list[dict], wall: floa
     from slamgym.evaluation.plots import plot_error_vs_distance
 
     _atomic_plot(plot_error_vs_distance, results, out / "error_vs_distance.png")
-    stats.plot(out)
+    if config.sweep:
+        sweep.plot(config, extra, out)
+    else:
+        stats.plot(out)
+
+
+def table_records(config: BenchConfig, results: list[dict]) -> list[dict]:
+    """The runs' records as the tables hold them: ``RECORD_FIELDS`` (and a sweep's
+    ``SWEEP_FIELDS``), plain JSON values."""
+    return [
+        {k: _plain(r.get(k)) for k in RECORD_FIELDS} | _sweep_fields(config, res)
+        for res in results
+        for r in res["records"]
+    ]
+
+
+def _sweep_fields(config: BenchConfig, res: dict) -> dict:
+    if not config.sweep:
+        return {}
+    return {"sweep": config.sweep, "sweep_value": res["conditions"][config.sweep]}
 
 
 def write_run_files(out: Path, config: BenchConfig, res: dict) -> dict:
@@ -243,21 +284,29 @@ def _atomic_plot(plot, data, path: Path) -> None:
 
 
 def _folder(out: Path, config: BenchConfig, res: dict) -> Path:
-    """``out/<scenario>``; ``out/<scenario>/seed_<n>`` when the grid has several seeds."""
-    if len(config.seed_list) == 1:
-        return out / res["scenario"]
-    return out / res["scenario"] / f"seed_{res['seed']}"
+    """``out/<scenario>``; ``out/<scenario>/seed_<n>`` when the grid has several seeds; a
+    sweep's ``out/<scenario>/<name>=<value>[/seed_<n>]``."""
+    return out / _run_key(config, res)
 
 
 def _run_key(config: BenchConfig, res: dict) -> str:
-    if len(config.seed_list) == 1:
-        return res["scenario"]
-    return f"{res['scenario']}/seed_{res['seed']}"
+    from slamgym.evaluation.sweep import label
+
+    parts = [res["scenario"]]
+    if config.sweep:
+        parts.append(label(config.sweep, res["conditions"][config.sweep]))
+    if len(config.seed_list) > 1:
+        parts.append(f"seed_{res['seed']}")
+    return "/".join(parts)
 
 
 def _column(r: dict, seeds: set) -> str:
-    """A table column: the scenario, with its seed when the records hold several seeds."""
-    return r["scenario"] if len(seeds) <= 1 else f"{r['scenario']} s{r.get('seed')}"
+    """A table column: the scenario, with a sweep's value, and its seed when the records hold
+    several seeds."""
+    name = r["scenario"]
+    if r.get("sweep") is not None:
+        name += f" {r['sweep']}={r['sweep_value']:g}"
+    return name if len(seeds) <= 1 else f"{name} s{r.get('seed')}"
 
 
 def _plain(value):
@@ -337,6 +386,8 @@ def bench_command(config: BenchConfig) -> str:
     ]
     if config.variation != "seeded":
         parts.append(f"--variation {config.variation}")
+    if config.sweep:
+        parts.append(f"--sweep {config.sweep}={','.join(f'{v:g}' for v in config.sweep_values)}")
     return " ".join(parts)
 
 

@@ -2,12 +2,14 @@
 
 Each (scenario, seed) run is saved by the bench's parent process the moment it finishes:
 first its TUM files and trajectory plot (as ``slamgym bench`` has always laid them out), then
-``OUT/runs/<scenario>__seed<seed>.json`` with its records, front-end configurations, timings,
-the settings it ran with (front-ends, laps, profile) and the paths of its TUM files. Every file
-is written to a temp file in its own folder and renamed over the final name (``os.replace``),
-and the run file comes last: a run file that exists names a complete run, and a killed bench
-loses only the runs in flight. ``slamgym bench --resume`` reuses the finished runs whose
-settings match (:func:`finished_runs`), runs the rest, and writes the tables from all of them.
+``OUT/runs/<scenario>__seed<seed>.json`` (a sweep's: ``<scenario>__<name>=<value>__seed<seed>
+.json``) with its records, front-end configurations, timings, the settings it ran with
+(front-ends, laps, profile, variation, the swept condition) and the paths of its TUM files.
+Every file is written to a temp file in its own folder and renamed over the final name
+(``os.replace``), and the run file comes last: a run file that exists names a complete run,
+and a killed bench loses only the runs in flight. ``slamgym bench --resume`` reuses the
+finished runs whose settings match (:func:`finished_runs`), runs the rest, and writes the
+tables from all of them.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ SETTINGS = (
     "laps",
     "profile",
     "variation",
+    "sweep",
 )  # what a bench must share with a run it reuses
 RUN_KEYS = {"settings", "scenario", "seed", "records", "configs", "tum"}
 METRICS = ("ate_m", "rte_pct", "rre_deg_per_m", "coverage", "distance_m", "n_poses")  # NaN-able
@@ -37,8 +40,14 @@ class ResumeError(ValueError):
     """Finished runs in the output folder that this bench cannot reuse (the message says why)."""
 
 
-def run_path(out: str | os.PathLike, scenario: str, seed: int) -> Path:
-    return Path(out) / RUNS / f"{scenario}__seed{seed}.json"
+def run_path(
+    out: str | os.PathLike, scenario: str, seed: int, conditions: dict | None = None
+) -> Path:
+    """The run file of (scenario, seed) under ``conditions`` (a sweep's ``{name: value}``)."""
+    from slamgym.evaluation.sweep import label
+
+    swept = "".join(f"__{label(k, v)}" for k, v in sorted((conditions or {}).items()))
+    return Path(out) / RUNS / f"{scenario}{swept}__seed{seed}.json"
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:
@@ -64,6 +73,7 @@ def settings(config) -> dict:
         "laps": config.laps,
         "profile": config.profile,
         "variation": config.variation,
+        "sweep": config.sweep,
     }
 
 
@@ -73,7 +83,8 @@ def save_run(out: str | os.PathLike, config, result: dict) -> Path:
 
     out = Path(out)
     tum = write_run_files(out, config, result)
-    path = run_path(out, result["scenario"], result["seed"])
+    conditions = result.get("conditions") or {}
+    path = run_path(out, result["scenario"], result["seed"], conditions)
     path.parent.mkdir(parents=True, exist_ok=True)
     payload = {
         "settings": settings(config),
@@ -86,6 +97,7 @@ def save_run(out: str | os.PathLike, config, result: dict) -> Path:
         "laps_completed": result["laps_completed"],
         "unit": result.get("unit"),
         "draws": result.get("draws"),
+        "conditions": conditions,
         "tum": {
             "ground_truth": tum["ground_truth"].relative_to(out).as_posix(),
             "estimates": {n: p.relative_to(out).as_posix() for n, p in tum["estimates"].items()},
@@ -110,6 +122,7 @@ def load_run(out: str | os.PathLike, path: str | os.PathLike) -> dict:
             "--force or choose another --out"
         ) from None
     result = {k: v for k, v in payload.items() if k not in ("settings", "tum")}
+    result.setdefault("conditions", {})  # run files from before sweeps
     for record in result["records"]:  # JSON has no NaN: the run file holds null
         for key in METRICS:
             if key in record and record[key] is None:
@@ -133,22 +146,23 @@ def read_run(path: str | os.PathLike) -> dict:
     return payload
 
 
-def finished_runs(out: str | os.PathLike, config, grid) -> dict[tuple[str, int], Path]:
-    """The runs of ``grid`` ((scenario, seed) pairs) already in ``out``, by (scenario, seed).
+def finished_runs(out: str | os.PathLike, config, grid) -> dict[tuple, Path]:
+    """The runs of ``grid`` ((scenario, seed, conditions), ``BenchConfig.grid()``) already in
+    ``out``, by their index in ``grid``.
 
     Raises :class:`ResumeError` naming the first run file whose settings are not ``config``'s.
     """
     want = settings(config)
     found, clashes = {}, []
-    for scenario, seed in grid:
-        path = run_path(out, scenario, seed)
+    for i, run in enumerate(grid):
+        path = run_path(out, *run)
         if not path.exists():
             continue
         have = read_run(path)["settings"]
         differ = [k for k in SETTINGS if have.get(k) != want[k]]
         if differ:
             clashes.append((path, have, differ))
-        found[(scenario, seed)] = path
+        found[i] = path
     if clashes:
         path, have, differ = clashes[0]
         was = " ".join(_option(k, have.get(k)) for k in differ)
@@ -166,6 +180,8 @@ def _option(key: str, value) -> str:
         return f"--frontends {','.join(value or [])}"
     if key == "laps":
         return f"--laps {value:g}" if isinstance(value, (int, float)) else f"--laps {value}"
+    if key == "sweep":
+        return "no --sweep" if value is None else f"--sweep {value}=..."
     return f"--{key} {value}"
 
 

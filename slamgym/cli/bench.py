@@ -33,7 +33,8 @@ def add_parser(sub) -> None:
         "confidence interval, the spread of each system and paired comparisons (seeds won, "
         "Wilcoxon signed-rank p), with a box plot per scenario. Each (scenario, seed) run is "
         "saved to --out/runs/ the moment it finishes; an interrupted or killed bench continues "
-        "with --resume.",
+        "with --resume. --sweep NAME=V1,V2 adds a scenario condition as the grid's third axis "
+        "and writes the errors against it (sweep tables, sweep_*.png).",
     )
     add_scenarios(p)
     add_frontends(p)
@@ -52,12 +53,22 @@ def add_parser(sub) -> None:
         "--resume",
         action="store_true",
         help="keep the runs already finished in --out/runs/ (run with the same --frontends, "
-        "--laps, --profile and --variation), run the rest, and write the tables from all of them",
+        "--laps, --profile, --variation and --sweep), run the rest, and write the tables from all "
+        "of them",
     )
     p.add_argument(
         "--seeds",
         type=seed_list,
         help="comma-separated seeds: the grid's seed axis (overrides --seed); records get 'seed'",
+    )
+    p.add_argument(
+        "--sweep",
+        type=_sweep,
+        metavar="NAME=V1,V2,...",
+        help="run every scenario x seed at each value of one scenario condition and plot each "
+        "system's ATE/RTE/RRE against it: pedestrians (0-8, Dynamic), pedestrian_speed (m/s, "
+        "0.1-2.5, Dynamic), zone_friction (0.01-1.5, SlipperyZone), ramp_angle (deg, 5-40, "
+        "Ramp15/Ramp30), corridor_length (m, 5-30, SymmetricCorridor)",
     )
     p.add_argument(
         "--ray",
@@ -72,7 +83,7 @@ def add_parser(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from slamgym.evaluation import bench_runs
-    from slamgym.evaluation.bench import BenchConfig, format_tables, run_bench
+    from slamgym.evaluation.bench import BenchConfig, format_tables, run_bench, table_records
 
     out = Path(args.out)
     if not args.resume:
@@ -86,6 +97,15 @@ def run(args: argparse.Namespace) -> int:
                 file=sys.stderr,
             )
             return 1
+    sweep, values = args.sweep or (None, ())
+    if sweep is not None:
+        from slamgym.evaluation.sweep import SweepError, check_sweep
+
+        try:
+            check_sweep(args.scenarios, sweep)
+        except SweepError as exc:
+            print(f"slamgym bench: error: {exc}", file=sys.stderr)
+            return 2
     config = BenchConfig(
         scenarios=tuple(args.scenarios),
         frontends=tuple(args.frontends),
@@ -97,8 +117,10 @@ def run(args: argparse.Namespace) -> int:
         ray=args.ray,
         profile=args.profile,
         variation=args.variation,
+        sweep=sweep,
+        sweep_values=values,
     )
-    grid = [(s, seed) for s in config.scenarios for seed in config.seed_list]
+    grid = config.grid()
     start = time.perf_counter()
     previous = signal.signal(signal.SIGTERM, _interrupt)  # `kill` stops as Ctrl-C does
     try:
@@ -116,9 +138,10 @@ def run(args: argparse.Namespace) -> int:
     finally:
         signal.signal(signal.SIGTERM, previous)
     wall = time.perf_counter() - start
-    records = [r for res in results for r in res["records"]]
-    print("\n" + format_tables(records))
-    if len(config.seed_list) > 1:
+    print("\n" + format_tables(table_records(config, results)))
+    if config.sweep:
+        print(f"\nthe {config.sweep} sweep: {out}/results.md, plots {out}/sweep_*.png")
+    elif len(config.seed_list) > 1:
         print(f"\nstatistics over the seeds: {out}/results.md, box plots in {out}/<scenario>/")
     sim = sum(res["sim_seconds"] for res in results)
     print(
@@ -133,7 +156,7 @@ def _resume_hint(config, grid) -> str:
     from slamgym.evaluation import bench_runs
 
     runs = Path(config.out) / bench_runs.RUNS
-    done = sum(bench_runs.run_path(config.out, s, seed).exists() for s, seed in grid)
+    done = sum(bench_runs.run_path(config.out, *run).exists() for run in grid)
     return (
         f"{done} of {len(grid)} runs finished, saved in {runs}/; resume with:\n"
         f"  {bench_runs.resume_command(config)}"
@@ -142,3 +165,12 @@ def _resume_hint(config, grid) -> str:
 
 def _interrupt(signum, frame):
     raise KeyboardInterrupt
+
+
+def _sweep(text: str):
+    from slamgym.evaluation.sweep import parse_sweep
+
+    try:
+        return parse_sweep(text)
+    except ValueError as exc:  # an unknown name, a bad or out-of-range value
+        raise argparse.ArgumentTypeError(str(exc)) from None

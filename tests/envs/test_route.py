@@ -44,3 +44,24 @@ def test_attempt_waypoints_are_not_gates():
 def test_bad_laps_rejected():
     with pytest.raises(ValueError, match="laps"):
         RouteTracker(SQUARE, (), laps=0)
+
+
+def test_detour_gates_are_skipped_by_a_robot_that_made_it():
+    # 0 -> 1 (approach) -> 2 attempt -> 3, 4 detour -> 5 after the detour -> 6
+    route = (
+        (0.0, 0.0),
+        (10.0, 0.0),
+        (14.0, 0.0),
+        (12.0, 5.0),
+        (20.0, 5.0),
+        (22.0, 0.0),
+        (30.0, -8.0),
+    )
+    made_it = RouteTracker(route, attempts=(2,), laps=1, detours=(3, 4))
+    drive_along(made_it, [(0, 0), (10, 0), (22, 0)])  # straight over, never near the detour
+    assert made_it.passed == 4  # approach, both detour gates and the one after them
+    failed = RouteTracker(route, attempts=(2,), laps=1, detours=(3, 4))
+    drive_along(failed, [(0, 0), (10, 0), (12, 5)])
+    assert failed.passed == 2  # the detour's first gate, as any gate
+    drive_along(failed, [(12, 5), (20, 5), (22, 0)])
+    assert failed.passed == 4
