@@ -103,3 +103,15 @@ def test_navigate_on_wheel_odometry_is_unchanged():
 def test_navigate_on_full_sensing_is_unchanged():
     got = nav_rollout_hash("Static", 20, pose_source="slam", frontend="kiss-icp")
     assert got == GOLDEN["nav/Static/slam-kiss"]
+
+
+@pytest.mark.parametrize(
+    ("scenario", "conditions"),
+    [
+        ("Ramp30", {"ramp_angle": 30.0}),
+        ("SlipperyZone", {"zone_friction": 0.08}),
+        ("Dynamic", {"pedestrians": 3, "pedestrian_speed": 0.8}),
+    ],
+)
+def test_a_scenarios_own_conditions_are_its_rollout(scenario, conditions):
+    assert slam_rollout_hash(scenario, **conditions) == GOLDEN[f"slam/{scenario}"]
