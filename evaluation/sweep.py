@@ -236,9 +236,14 @@ def _error_figure(errors, path, *, key, title, unit, deltas, xlabel) -> None:
         for col, scenario in enumerate(scenarios):
             ax = axes[row, col]
             mine = [r for r in errors if r["scenario"] == scenario and r["delta_m"] == delta]
+            shown = False
             for fe in dict.fromkeys(r["frontend"] for r in mine):
                 x, mean, std = _series([r for r in mine if r["frontend"] == fe], key)
                 ax.errorbar(x, mean, yerr=std, marker="o", ms=4, capsize=3, lw=1.2, label=fe)
+                shown |= bool(np.isfinite(mean).any())
+            if not shown:  # e.g. RTE at Δ = 10 m on a run shorter than 10 m
+                ax.text(0.5, 0.5, "no values", ha="center", transform=ax.transAxes, color="0.4")
+            ax.set_xticks(sorted({r["sweep_value"] for r in mine}))
             where = "" if key == "ate_m" else f", Δ = {delta:g} m"
             ax.set_title(f"{scenario}: {title}{where}", fontsize=10)
             ax.set_xlabel(xlabel)
@@ -264,6 +269,7 @@ def _truth_figure(truth, path, *, xlabel) -> None:
         for scenario in dict.fromkeys(r["scenario"] for r in truth):
             x, mean, std = _series([r for r in truth if r["scenario"] == scenario], key)
             ax.errorbar(x, mean, yerr=std, marker="o", ms=4, capsize=3, lw=1.2, label=scenario)
+            ax.set_xticks(x)
         ax.set_title(f"ground truth: {title}", fontsize=10)
         ax.set_xlabel(xlabel)
         ax.set_ylabel(f"{title} ({unit})")
