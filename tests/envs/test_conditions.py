@@ -206,3 +206,15 @@ def test_own_values_change_nothing():
 def test_bad_conditions_are_clear_errors(scenario, values, match):
     with pytest.raises(ValueError, match=match):
         check_conditions(scenario, values)
+
+
+def test_navigate_draws_goals_in_the_changed_scene():
+    import gymnasium as gym
+
+    where_the_wall_was = (10.0, 1.8)  # the 25 m corridor's north wall; a 5 m one ends at x = 2.5
+    spaces = {}
+    for length in (None, 5.0):
+        env = gym.make("slamgym/Navigate-v0", scenario="SymmetricCorridor", corridor_length=length)
+        spaces[length] = env.unwrapped.free_space.clearance_at(np.array([where_the_wall_was]))[0]
+        env.close()
+    assert spaces[None] < 0.2 < spaces[5.0]
