@@ -146,9 +146,11 @@ def markdown(config, sweep: list[dict]) -> str:
     name = config.sweep
     cond = get_condition(name)
     head = f"{name} ({cond.unit})" if cond.unit else name
-    seeds = ", ".join(map(str, config.seed_list))
+    seeds = ("seeds " if len(config.seed_list) > 1 else "seed ") + ", ".join(
+        map(str, config.seed_list)
+    )
     parts = [
-        f"## Sweep of {name} ({cond.what}) over seeds {seeds}",
+        f"## Sweep of {name} ({cond.what}) over {seeds}",
         "Each cell: the mean over the seeds ± their standard deviation (the sample's; the mean "
         "alone with one seed). The per-seed min–max and 95 % confidence intervals are in "
         'results.json (`"kind": "sweep"`).',
@@ -252,9 +254,8 @@ def _error_figure(errors, path, *, key, title, unit, deltas, xlabel) -> None:
             ax.legend(fontsize=8)
     seeds = sorted({s for r in errors for s in r["seeds"]})
     bars = "error bars: ±1 std over the seeds" if len(seeds) > 1 else "one seed: no error bars"
-    fig.suptitle(
-        f"{title} against {xlabel}; seeds {', '.join(map(str, seeds))} ({bars})", fontsize=10
-    )
+    which = f"seed{'s' if len(seeds) > 1 else ''} {', '.join(map(str, seeds))}"
+    fig.suptitle(f"{title} against {xlabel}; {which} ({bars})", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
