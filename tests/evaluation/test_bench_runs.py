@@ -84,6 +84,7 @@ def test_a_killed_bench_resumes_to_the_tables_of_an_uninterrupted_one(tmp_path):
             "laps": 0.02,
             "profile": "realistic",
             "variation": "seeded",
+            "sweep": None,
         }
         assert {r["frontend"] for r in run["records"]} == {"wheel"}
         for tum in (run["tum"]["ground_truth"], *run["tum"]["estimates"].values()):
