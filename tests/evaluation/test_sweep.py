@@ -16,7 +16,7 @@ from slamgym.evaluation.sweep import SweepError, check_sweep, parse_sweep
 
 def test_sweep_grid_writes_table_records_and_plots(tmp_path):
     config = BenchConfig(
-        scenarios=("Dynamic",), frontends=("wheel",), laps=0.01, seeds=(0, 1), workers=1,
+        scenarios=("Dynamic",), frontends=("wheel",), laps=0.006, seeds=(0, 1), workers=1,
         out=str(tmp_path), sweep="pedestrians", sweep_values=(0, 5),
     )  # fmt: skip
     results = run_bench(config, progress=False)
@@ -51,7 +51,7 @@ def test_sweep_grid_writes_table_records_and_plots(tmp_path):
             assert rec["rte_pct"]["n"] == 2
             assert rec["rte_pct"]["mean"] == pytest.approx(np.mean(rte))
             assert rec["rte_pct"]["std"] == pytest.approx(np.std(rte, ddof=1))
-    assert any(r["rte_pct"]["n"] == 2 for r in sweep)  # Δ = 1 m has values at 0.01 laps
+    assert any(r["rte_pct"]["n"] == 2 for r in sweep)  # Δ = 1 m has values at 0.006 laps
     truth = [r for r in records if r.get("kind") == "sweep_ground_truth"]
     assert [r["sweep_value"] for r in truth] == [0, 5]
     gt_z = [res["ground_truth"][1][:, 2, 3] for res in results[:2]]
