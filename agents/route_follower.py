@@ -11,8 +11,9 @@ and turns.
 
 At an attempt waypoint (the 30° ramp deck) it drives straight at it; when the robot has stopped
 making progress for ``stall_time_s`` it gives up, reverses to the previous waypoint and carries
-on to the next one. Whether the robot makes it up is decided by the physics (friction, weight,
-motor torque), never by this driver.
+on to the next one (the detour, ``spec.detours``); when it gets up, it drives on from the deck
+to the waypoint after the detour. Whether the robot makes it up is decided by the physics
+(friction, weight, motor torque), never by this driver.
 """
 
 from __future__ import annotations
@@ -47,6 +48,7 @@ class RouteFollower:
         self.env = env
         self.route = np.asarray(env.route, dtype=float)
         self.attempts = set(spec.attempts)
+        self.detours = set(spec.detours)
         self.lookahead = lookahead_m
         self._given = (cruise_speed, max_accel, max_angular_accel)
         self.max_angular_speed = max_angular_speed
@@ -146,7 +148,10 @@ class RouteFollower:
         if np.linalg.norm(xy - target_xy) < 1.0:  # made it: carry on along the route
             self.attempt_log[-1].update(end_time=now, reached=True)
             self.mode = "follow"
-            self._advance()
+            self._leg_start = target_xy.copy()  # on from the deck, past the detour
+            self.target += 1
+            while self.target % len(self.route) in self.detours:
+                self.target += 1
             return self._command(xy, yaw, now)
         self._history.append((now, xy.copy()))
         while self._history and now - self._history[0][0] > self.stall_time:
@@ -162,14 +167,20 @@ class RouteFollower:
     def _retreat(self, xy, yaw) -> tuple[float, float]:
         back_to = self._prev()
         d = back_to - xy
-        if np.linalg.norm(d) < 0.5 or np.dot(d, [math.cos(yaw), math.sin(yaw)]) > 0:
+        spur = self._wp(self.target) - back_to
+        # near the start of the spur: a robot the slope turned sideways may face the waypoint
+        # while still on the ramp; it keeps backing off until it is clear of it
+        back_along = np.dot(xy - back_to, spur) <= 0.25 * np.dot(spur, spur)
+        behind = np.dot(d, [math.cos(yaw), math.sin(yaw)]) > 0
+        if np.linalg.norm(d) < 0.5 or (behind and back_along):
             # back at (or behind) the waypoint before the ramp: skip the deck, go on
             self.mode = "follow"
             self.route_skip()
             return 0.0, 0.0
         # drive backwards: point the robot's rear at the waypoint
         alpha = _wrap(math.atan2(d[1], d[0]) - (yaw + math.pi))
-        return -self.reverse_speed, float(np.clip(-1.5 * alpha, -0.5, 0.5))
+        # turning the body by w turns its rear by w too, whichever way it drives
+        return -self.reverse_speed, float(np.clip(1.5 * alpha, -0.5, 0.5))
 
     def route_skip(self) -> None:
         """After a failed attempt the next leg starts from the waypoint before the attempt."""
