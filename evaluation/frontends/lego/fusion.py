@@ -13,13 +13,15 @@ import numpy as np
 
 
 class FusionError(ValueError):
-    """A pose that is not 4x4."""
+    """A pose that is not 4x4 or not finite."""
 
 
-def _pose(T) -> np.ndarray:
+def _pose(T, what: str) -> np.ndarray:
     T = np.asarray(T, dtype=np.float64)
     if T.shape != (4, 4):
-        raise FusionError(f"poses must be 4x4, got {T.shape}")
+        raise FusionError(f"poses must be 4x4, got {T.shape} for {what}")
+    if not np.all(np.isfinite(T)):
+        raise FusionError(f"{what} is not finite: {T.tolist()!r}")
     return T
 
 
@@ -31,8 +33,10 @@ class TransformFusion:
 
     def mapped(self, map_pose: np.ndarray, odom_pose: np.ndarray) -> None:
         """Mapping put the scan whose odometry pose is ``odom_pose`` at ``map_pose``."""
-        self.correction = _pose(map_pose) @ np.linalg.inv(_pose(odom_pose))
+        self.correction = _pose(map_pose, "the mapped pose") @ np.linalg.inv(
+            _pose(odom_pose, "the odometry pose")
+        )
 
     def fuse(self, odom_pose: np.ndarray) -> np.ndarray:
         """map <- scan for a scan at odometry pose ``odom_pose``."""
-        return self.correction @ _pose(odom_pose)
+        return self.correction @ _pose(odom_pose, "the odometry pose")

@@ -7,6 +7,10 @@ voxelised) are stored for the local map and loop closure.
 Noise as LeGO-LOAM's: variances 1e-6 on the prior and on rotation, 1e-8 on the horizontal
 translation and 1e-6 on the vertical (sigmas 1e-3 rad, 1e-4 m, 1e-3 m): the between factors
 repeat scan-to-map results, and only a loop closure moves the graph.
+
+iSAM2 eliminates by QR here: with these sigmas, GTSAM's default Cholesky declared the chain
+"indeterminate" after ~200 keyframes (214 on SymmetricCorridor, seed 0) though it is well posed
+(docs/lego_loam.md). A mapped pose that is not finite is refused before it reaches the graph.
 """
 
 from __future__ import annotations
@@ -20,10 +24,11 @@ from slamgym.evaluation.frontends.pgo.graph import PoseGraph
 KEYFRAME_DISTANCE = 0.3  # m
 # gtsam's tangent order: rotation xyz (rad), translation xyz (m)
 ODOMETRY_SIGMAS = (1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-3)
+PRIOR_SIGMAS = (1e-3,) * 6
 
 
 class KeyframeError(ValueError):
-    """A cloud or pose of the wrong shape."""
+    """A cloud or pose of the wrong shape, or a pose that is not finite."""
 
 
 @dataclass
@@ -50,7 +55,7 @@ class KeyframeGraph:
         if not distance > 0:
             raise KeyframeError(f"keyframe distance must be > 0 m, got {distance!r}")
         self.distance = float(distance)
-        self.graph = PoseGraph()
+        self.graph = PoseGraph(factorization="QR")
         self.frames: list[Keyframe] = []
         self.poses = np.zeros((0, 4, 4))
 
@@ -67,11 +72,13 @@ class KeyframeGraph:
         pose = np.asarray(pose, dtype=np.float64)
         if pose.shape != (4, 4):
             raise KeyframeError(f"pose must be 4x4, got {pose.shape}")
+        if not np.all(np.isfinite(pose)):
+            raise KeyframeError(f"the mapped pose is not finite: {pose.tolist()!r}")
         last = self.positions[-1] if len(self) else None
         if not due(last, pose[:3, 3], self.distance):
             return False
         if not len(self):
-            self.graph.add_first(pose)
+            self.graph.add_first(pose, PRIOR_SIGMAS)
         else:
             # from the last keyframe's estimate, as LeGO-LOAM's transformLast
             rel = np.linalg.inv(self.poses[-1]) @ pose

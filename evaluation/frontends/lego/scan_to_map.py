@@ -18,6 +18,9 @@ surface clouds, starting from the odometry's prediction:
   0.05 deg and 0.05 cm; the steps are projected onto the directions the first iteration's normal
   matrix constrains (eigenvalue >= 100, ``degeneracy``); fewer than 50 matches: no update.
 
+A prediction or cloud that is not finite, or a step that came out non-finite, is a
+:class:`ScanToMapError` naming it: a non-finite pose never leaves the registration.
+
 The pose is x = (tx, ty, tz, roll, pitch, yaw), map <- scan, R = Rz Ry Rx (``loam.optimization``).
 """
 
@@ -41,7 +44,7 @@ MIN_MAP_CORNERS, MIN_MAP_SURFACES = 10, 100
 
 
 class ScanToMapError(ValueError):
-    """Bad registration inputs."""
+    """Bad registration inputs, or a step that is not finite."""
 
 
 @dataclass
@@ -141,6 +144,12 @@ def register(
     pose = np.asarray(pose, dtype=np.float64)
     if pose.shape != (4, 4):
         raise ScanToMapError(f"pose must be 4x4 map <- scan, got {pose.shape}")
+    if not np.all(np.isfinite(pose)):
+        raise ScanToMapError(f"the predicted pose is not finite: {pose.tolist()!r}")
+    for what, cloud in (("corner", corners), ("surface", surfaces)):
+        if not np.all(np.isfinite(cloud)):
+            bad = int((~np.isfinite(cloud).all(axis=1)).sum())
+            raise ScanToMapError(f"{bad} of the scan's {len(cloud)} {what} points are not finite")
     x = opt.from_matrix(pose)
     none = Registration(pose.copy(), False, np.zeros(6), (0, 0), 0, False)
     if not local.usable:
@@ -170,6 +179,11 @@ def register(
         if proj is None:
             proj = degeneracy.projection(H, threshold)
         step = proj.step(H, g)
+        if not np.all(np.isfinite(step)):
+            raise ScanToMapError(
+                f"Gauss-Newton step {step!r} at iteration {done} is not finite "
+                f"({matches} matches, eigenvalues {proj.eigenvalues!r})"
+            )
         x = x + step
         if np.degrees(np.linalg.norm(step[3:])) < 0.05 and 100 * np.linalg.norm(step[:3]) < 0.05:
             break

@@ -10,6 +10,11 @@ of bending the whole graph.
 GTSAM's Pose3 tangent order is (rotation xyz, translation xyz); all sigmas here follow it.
 iSAM2 relinearises only what a new factor touches, so an odometry factor costs ~1 ms; after a
 closure :meth:`PoseGraph.add_loop` runs extra iSAM2 iterations to let the loop settle.
+
+``factorization``: iSAM2's Cholesky (GTSAM's default, faster) or QR. A long chain of very tight
+between factors (LeGO-LOAM's 1e-4 m translation sigmas) makes GTSAM's Cholesky elimination
+report an "indeterminate linear system" although the system is well posed: QR on the same
+factors solves it (docs/lego_loam.md, "The graph crash on the corridor").
 """
 
 from __future__ import annotations
@@ -35,6 +40,19 @@ def _plane(measured) -> np.ndarray:
     return m
 
 
+def _pose(T, what: str) -> np.ndarray:
+    """A 4x4 rigid transform with a finite, orthonormal rotation, else GraphError naming it."""
+    M = np.asarray(T, dtype=float)
+    if M.shape != (4, 4):
+        raise GraphError(f"{what} must be a 4x4 pose, got shape {M.shape}")
+    if not np.all(np.isfinite(M)):
+        raise GraphError(f"{what} is not finite: {M.tolist()!r}")
+    R = M[:3, :3]
+    if np.abs(R.T @ R - np.eye(3)).max() > 1e-4 or np.linalg.det(R) <= 0:  # float32 inputs pass
+        raise GraphError(f"{what} has no rotation (R^T R != I or det <= 0): {M.tolist()!r}")
+    return M
+
+
 def _unit(v) -> np.ndarray:
     n = np.asarray(v, dtype=float).reshape(3)
     return n / np.linalg.norm(n)
@@ -43,18 +61,26 @@ def _unit(v) -> np.ndarray:
 class PoseGraph:
     """Keyframe pose graph. ``huber_k``: the loop kernel's threshold in whitened units (sigmas);
     ``relinearize_threshold``: iSAM2's (rad / m); ``loop_iterations``: extra iSAM2 updates
-    after a closure."""
+    after a closure; ``factorization``: "CHOLESKY" or "QR" (see the module docstring)."""
+
+    FACTORIZATIONS = ("CHOLESKY", "QR")
 
     def __init__(
         self,
         huber_k: float = 1.345,
         relinearize_threshold: float = 0.01,
         loop_iterations: int = 3,
+        factorization: str = "CHOLESKY",
     ) -> None:
         import gtsam
 
+        if factorization not in self.FACTORIZATIONS:
+            raise GraphError(
+                f"factorization = {factorization!r}; expected one of {self.FACTORIZATIONS}"
+            )
         self._gtsam = gtsam
         params = gtsam.ISAM2Params()
+        params.setFactorization(factorization)
         params.setRelinearizeThreshold(float(relinearize_threshold))
         params.relinearizeSkip = 1
         self.isam = gtsam.ISAM2(params)
@@ -72,10 +98,11 @@ class PoseGraph:
         if self.n:
             raise GraphError("add_first() on a graph that already has keyframes")
         gt = self._gtsam
+        pose = _pose(pose, "the first keyframe's pose")
         graph, values = self._pending()
         noise = gt.noiseModel.Diagonal.Sigmas(_sigmas(sigmas))
-        graph.add(gt.PriorFactorPose3(0, gt.Pose3(np.asarray(pose, float)), noise))
-        values.insert(0, gt.Pose3(np.asarray(pose, float)))
+        graph.add(gt.PriorFactorPose3(0, gt.Pose3(pose), noise))
+        values.insert(0, gt.Pose3(pose))
         self.isam.update(graph, values)
         self.n = 1
         self._refresh()
@@ -89,17 +116,15 @@ class PoseGraph:
             raise GraphError("add_next() before add_first()")
         gt = self._gtsam
         k = self.n
+        relative = _pose(relative, f"the relative pose of keyframe {k} to {k - 1}")
         graph, values = self._pending()
-        rel = gt.Pose3(np.asarray(relative, float))
+        rel = gt.Pose3(relative)
         graph.add(gt.BetweenFactorPose3(k - 1, k, rel, self._noise(sigmas, robust=False)))
         for i, T, noise, robust in extra or []:
             self._check(i)
-            graph.add(
-                gt.BetweenFactorPose3(
-                    i, k, gt.Pose3(np.asarray(T, float)), self._noise(noise, robust)
-                )
-            )
-        values.insert(k, gt.Pose3(self._estimate[k - 1] @ np.asarray(relative, float)))
+            T = _pose(T, f"the extra factor's pose {i} <- {k}")
+            graph.add(gt.BetweenFactorPose3(i, k, gt.Pose3(T), self._noise(noise, robust)))
+        values.insert(k, gt.Pose3(self._estimate[k - 1] @ relative))
         self.isam.update(graph, values)
         self.n += 1
         self._refresh()
@@ -110,12 +135,9 @@ class PoseGraph:
         self._check(i)
         self._check(j)
         gt = self._gtsam
+        T_i_j = _pose(T_i_j, f"the loop closure's pose {i} <- {j}")
         graph, values = self._pending()
-        graph.add(
-            gt.BetweenFactorPose3(
-                i, j, gt.Pose3(np.asarray(T_i_j, float)), self._noise(sigmas, robust=True)
-            )
-        )
+        graph.add(gt.BetweenFactorPose3(i, j, gt.Pose3(T_i_j), self._noise(sigmas, robust=True)))
         self.isam.update(graph, values)
         for _ in range(self.loop_iterations):
             self.isam.update()

@@ -21,3 +21,12 @@ def test_identity_until_mapped_then_composes():
 def test_rejects_non_poses():
     with pytest.raises(FusionError, match="4x4"):
         TransformFusion().fuse(np.eye(3))
+
+
+def test_rejects_a_non_finite_odometry_pose():
+    bad = np.eye(4)
+    bad[2, 3] = np.nan
+    with pytest.raises(FusionError, match="odometry pose is not finite"):
+        TransformFusion().fuse(bad)
+    with pytest.raises(FusionError, match="mapped pose is not finite"):
+        TransformFusion().mapped(bad, np.eye(4))

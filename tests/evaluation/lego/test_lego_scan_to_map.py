@@ -4,7 +4,7 @@ without ends, the forward direction is projected out and keeps the prediction.""
 import numpy as np
 import pytest
 
-from slamgym.evaluation.frontends.lego.scan_to_map import LocalMap, register
+from slamgym.evaluation.frontends.lego.scan_to_map import LocalMap, ScanToMapError, register
 from slamgym.evaluation.frontends.loam import optimization as opt
 
 
@@ -72,3 +72,17 @@ def test_too_small_a_map_leaves_the_pose():
     out = register(T, np.ones((10, 3)), np.ones((200, 3)), local)
     assert not out.updated
     np.testing.assert_array_equal(out.pose, T)
+
+
+def test_non_finite_inputs_are_named():
+    rng = np.random.default_rng(0)
+    surfaces, corners = _room(rng, 2000)
+    local = LocalMap(corners, surfaces)
+    bad = np.eye(4)
+    bad[0, 3] = np.nan
+    with pytest.raises(ScanToMapError, match="predicted pose is not finite"):
+        register(bad, corners[:10], surfaces[:100], local)
+    s = surfaces[:100].copy()
+    s[[3, 7], 1] = np.inf
+    with pytest.raises(ScanToMapError, match="2 of the scan's 100 surface points"):
+        register(np.eye(4), corners[:10], s, local)

@@ -84,6 +84,26 @@ def test_bad_calls_are_named():
         g.add_next(np.eye(4), [0.1] * 5)
     with pytest.raises(GraphError, match="keyframe 7"):
         g.add_loop(0, 7, np.eye(4), LOOP)
+    bad = np.eye(4)
+    bad[1, 3] = np.inf
+    with pytest.raises(GraphError, match="relative pose of keyframe 1 to 0 is not finite"):
+        g.add_next(bad, ODO)
+    with pytest.raises(GraphError, match="no rotation"):
+        g.add_next(np.diag([1.0, 1.0, 0.0, 1.0]), ODO)
+    with pytest.raises(GraphError, match="loop closure's pose 0 <- 0 is not finite"):
+        g.add_loop(0, 0, np.full((4, 4), np.nan), LOOP)
+    assert g.n == 1
+    with pytest.raises(GraphError, match="factorization"):
+        PoseGraph(factorization="LU")
+
+
+def test_qr_and_cholesky_agree():
+    truth = _circle()
+    qr = PoseGraph(factorization="QR")
+    qr.add_first(truth[0])
+    for a, b in zip(truth[:-1], truth[1:]):
+        qr.add_next(np.linalg.inv(a) @ b @ _yaw(0.02), ODO)
+    np.testing.assert_allclose(qr.poses(), _chain(truth, bias=0.02).poses(), atol=1e-9)
 
 
 def _pitch(a):
