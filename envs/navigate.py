@@ -11,6 +11,7 @@ from gymnasium import spaces
 from gymnasium.utils import seeding
 
 from slamgym import constants as C
+from slamgym.envs.actions import action_pair
 from slamgym.envs.collision import CollisionTest, RobotFootprint
 from slamgym.envs.free_space import FreeSpace, draw_task, scenario_free_space
 from slamgym.envs.sensor_rig import SensorRig
@@ -30,7 +31,6 @@ SCAN_RINGS_DEG = (-15.0, -11.0, -7.0, -3.0)
 SPAWN_MARGIN = 0.15
 #: SlamEnv's encoders (ticks per revolution)
 ENCODER_TICKS = 4096
-FLOAT_TYPES = (np.dtype(np.float32), np.dtype(np.float64))
 
 
 class NavigateEnv(gym.Env):
@@ -54,6 +54,9 @@ class NavigateEnv(gym.Env):
     0     linear velocity             ``a0 * max_linear_speed`` (1.0)  m/s
     1     angular velocity            ``a1 * max_angular_speed`` (1.5) rad/s
     ====  ==========================  ==============================  =====
+
+    NaN/inf, a wrong shape or a non-real dtype raises
+    :class:`~slamgym.envs.actions.ActionError` (a ``ValueError``) before anything is stepped.
 
     **Observation** ``Box(365,) float32``:
 
@@ -280,16 +283,7 @@ class NavigateEnv(gym.Env):
     def step(self, action):
         if not hasattr(self, "_path"):
             raise RuntimeError("NavigateEnv.step() called before reset(); call env.reset() first")
-        if type(action) is np.ndarray and action.shape == (2,) and action.dtype in FLOAT_TYPES:
-            a0, a1 = action.tolist()  # the policy's float32 or float64 pair: exact floats
-        else:
-            a = np.asarray(action, dtype=np.float64)
-            if a.shape != (2,):
-                raise ValueError(f"action {a.tolist()}; expected 2 finite numbers in [-1, 1]")
-            a0, a1 = float(a[0]), float(a[1])
-        if not (math.isfinite(a0) and math.isfinite(a1)):
-            a = np.asarray(action, dtype=np.float64)
-            raise ValueError(f"action {a.tolist()}; expected 2 finite numbers in [-1, 1]")
+        a0, a1 = action_pair(action, "2 finite numbers in [-1, 1]")
         # plain floats: the same IEEE clip and products as numpy's on the (2,) array, cheaper
         v = min(max(a0, -1.0), 1.0) * self._speed[0]
         w = min(max(a1, -1.0), 1.0) * self._speed[1]

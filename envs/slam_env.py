@@ -9,6 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from slamgym import constants as C
+from slamgym.envs.actions import action_pair
 from slamgym.envs.registration import episode_steps
 from slamgym.envs.route import RouteTracker
 from slamgym.envs.scenarios import get_scenario
@@ -43,7 +44,8 @@ class SlamEnv(gym.Env):
 
     The differential-drive controller turns it into wheel speeds ``(v ∓ ω b / 2) / r`` (wheel
     base b = 0.62 m, radius r = 0.16 m) for velocity-controlled, torque-limited (50 N m) motors.
-    NaN/inf or a wrong shape raises ``ValueError`` before anything is stepped.
+    NaN/inf, a wrong shape or a non-real dtype (strings, complex, objects) raises
+    :class:`~slamgym.envs.actions.ActionError` (a ``ValueError``) before anything is stepped.
 
     **Observation** ``Dict``:
 
@@ -256,11 +258,7 @@ class SlamEnv(gym.Env):
     def step(self, action):
         if self._tracker is None:
             raise RuntimeError("SlamEnv.step() called before reset(); call env.reset() first")
-        act = np.asarray(action, dtype=np.float64)
-        if act.shape != (2,):
-            raise ValueError(f"action shape {act.shape}; expected (2,) = (v m/s, omega rad/s)")
-        if not np.isfinite(act).all():
-            raise ValueError(f"action {act.tolist()} is not finite; expected (v m/s, omega rad/s)")
+        act = np.array(action_pair(action, "2 finite numbers (v m/s, omega rad/s)"))
         v, w = np.clip(act, self.action_space.low, self.action_space.high)
         self.sim.set_cmd_vel(v, w)
         t0 = self.sim.data.time
