@@ -33,8 +33,13 @@ class Trajectory:
     __slots__ = ("stamps", "poses")
 
     def __init__(self, stamps, poses, *, name: str = "trajectory"):
-        stamps = np.array(stamps, dtype=np.float64)
-        poses = np.array(poses, dtype=np.float64)
+        try:
+            stamps = np.array(stamps, dtype=np.float64)
+            poses = np.array(poses, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError) as exc:  # ragged, strings, objects
+            raise TrajectoryError(
+                f"{name}: stamps or poses are not numeric arrays ({exc})"
+            ) from None
         _validate(stamps, poses, name)
         stamps.flags.writeable = False
         poses.flags.writeable = False
@@ -54,8 +59,20 @@ class Trajectory:
                 f"{name}: positions {xyz.shape} and quaternions {quat.shape}; expected (N, 3) "
                 "and (N, 4)"
             )
-        norms = np.linalg.norm(quat, axis=1)
-        bad = np.flatnonzero(~(norms > 1e-12))  # also catches NaN
+        bad = np.flatnonzero(~np.isfinite(quat).all(axis=1))
+        if bad.size:
+            raise TrajectoryError(
+                f"{name}: quaternion {quat[bad[0]].tolist()} at pose {bad[0]} is not finite; "
+                "expected a unit quaternion"
+            )
+        with np.errstate(over="ignore"):
+            norms = np.linalg.norm(quat, axis=1)
+        big = np.isinf(norms)  # finite components whose squares overflow: rescale those first
+        if big.any():
+            quat = quat.copy()
+            quat[big] /= np.abs(quat[big]).max(axis=1, keepdims=True)
+            norms[big] = np.linalg.norm(quat[big], axis=1)
+        bad = np.flatnonzero(~(norms > 1e-12))
         if bad.size:
             raise TrajectoryError(
                 f"{name}: quaternion {quat[bad[0]].tolist()} at pose {bad[0]} has norm "
@@ -166,8 +183,8 @@ def _validate(stamps: np.ndarray, poses: np.ndarray, name: str) -> None:
         k = i[0]
         what = "duplicate" if dt[k] == 0 else "unsorted"
         raise TrajectoryError(
-            f"{name}: {what} stamps at poses {k} and {k + 1} ({stamps[k]!r} then "
-            f"{stamps[k + 1]!r}); expected strictly increasing times"
+            f"{name}: {what} stamps at poses {k} and {k + 1} ({float(stamps[k])!r} then "
+            f"{float(stamps[k + 1])!r}); expected strictly increasing times"
         )
     i = np.flatnonzero(~np.isfinite(poses).all(axis=(1, 2)))
     if i.size:
@@ -199,7 +216,7 @@ def _read_rows(path: str | os.PathLike, columns: int, fmt: str) -> np.ndarray:
     """Numbers of a whitespace-separated text file, ``#`` comments and blank lines skipped."""
     path = Path(path)
     rows = []
-    with path.open() as f:
+    with path.open(encoding="utf-8", errors="replace") as f:  # a bad byte: "not a number"
         for lineno, line in enumerate(f, start=1):
             text = line.split("#", 1)[0].strip()
             if not text:
