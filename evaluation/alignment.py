@@ -63,8 +63,15 @@ def umeyama(x: np.ndarray, y: np.ndarray, with_scale: bool = False) -> Alignment
         raise AlignmentError(f"{n} point pair(s); Umeyama alignment in 3D needs at least 3")
     mean_x, mean_y = x.mean(axis=0), y.mean(axis=0)
     xc, yc = x - mean_x, y - mean_y
-    sigma_x = np.sum(xc * xc) / n
-    cov = yc.T @ xc / n
+    with np.errstate(over="ignore", invalid="ignore"):
+        cov = yc.T @ xc / n
+        sigma_x = np.sum(xc * xc) / n
+    if not (np.isfinite(cov).all() and np.isfinite(sigma_x)):
+        big = max(float(np.abs(x).max()), float(np.abs(y).max()))
+        raise AlignmentError(
+            f"point sets reach {big:g} (or hold NaN / inf): their covariance overflows; "
+            "expected finite coordinates below ~1e150"
+        )
     u, d, vt = np.linalg.svd(cov)
     # rank with numpy's matrix_rank tolerance, relative to the largest singular value
     rank = int(np.count_nonzero(d > d[0] * m * np.finfo(float).eps)) if d[0] > 0 else 0

@@ -12,6 +12,9 @@
 
 from __future__ import annotations
 
+import math
+import numbers
+
 import numpy as np
 
 from slamgym.evaluation import alignment as al
@@ -22,6 +25,9 @@ from slamgym.trajectory import Trajectory
 
 REL_DELTA_TOL = 0.1  # pairs within ±0.1 Δ of Δ (evo's default, the toolkit's setting)
 PAIRS_FROM = ("estimate", "reference")
+#: coordinates beyond this (m) are refused: path lengths and the alignment's sums of squares
+#: would lose all precision or overflow long before float64's 1.8e308 (ECEF, UTM: ~1e7 m)
+MAX_COORDINATE_M = 1e12
 ALIGNMENTS = {"se3": al.align_se3, "sim3": al.align_sim3, "origin": al.align_origin}
 
 
@@ -33,11 +39,9 @@ def ate(gt: Trajectory, est: Trajectory, alignment: str = "se3") -> Errors:
     """Per-pose position error after aligning ``est`` to ``gt`` ("se3", "sim3", "origin" or
     "none"); ``.rmse`` is the ATE. The trajectories must be associated (same length)."""
     _check_pair(gt, est)
+    if not (isinstance(alignment, str) and alignment in (*ALIGNMENTS, "none")):
+        raise MetricsError(f"alignment = {alignment!r}; expected one of {[*ALIGNMENTS, 'none']}")
     if alignment != "none":
-        if alignment not in ALIGNMENTS:
-            raise MetricsError(
-                f"alignment = {alignment!r}; expected one of {[*ALIGNMENTS, 'none']}"
-            )
         est, _ = ALIGNMENTS[alignment](est, gt)
     return Errors(np.linalg.norm(est.positions - gt.positions, axis=1))
 
@@ -135,12 +139,17 @@ def _relative(traj: Trajectory, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarra
     return RiT @ R[j], (RiT @ (t[j] - t[i])[:, :, None])[:, :, 0]
 
 
+def is_real(value) -> bool:
+    """A real number (Python or numpy; not a bool, a string or an array)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+
+
 def _check_rpe_args(delta_m: float, rel_delta_tol: float, pairs_from: str) -> None:
-    if not (np.isfinite(delta_m) and delta_m > 0):
+    if not (is_real(delta_m) and math.isfinite(delta_m) and delta_m > 0):
         raise MetricsError(f"delta_m = {delta_m!r}; expected a path distance > 0 in metres")
-    if not rel_delta_tol >= 0:
+    if not (is_real(rel_delta_tol) and rel_delta_tol >= 0):
         raise MetricsError(f"rel_delta_tol = {rel_delta_tol!r}; expected a fraction >= 0")
-    if pairs_from not in PAIRS_FROM:
+    if not (isinstance(pairs_from, str) and pairs_from in PAIRS_FROM):
         raise MetricsError(f"pairs_from = {pairs_from!r}; expected one of {PAIRS_FROM}")
 
 
@@ -150,3 +159,10 @@ def _check_pair(gt: Trajectory, est: Trajectory) -> None:
             f"ground truth has {len(gt)} poses, estimate {len(est)}; expected associated "
             "trajectories of equal length (sync.associate)"
         )
+    for name, traj in (("ground truth", gt), ("estimate", est)):
+        extent = float(np.abs(traj.positions).max())
+        if not extent <= MAX_COORDINATE_M:
+            raise MetricsError(
+                f"{name} has a coordinate of {extent:g} m; expected |x|, |y|, |z| <= "
+                f"{MAX_COORDINATE_M:g} m (beyond that squared distances overflow)"
+            )

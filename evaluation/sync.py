@@ -9,6 +9,7 @@ coverage below ``min_coverage`` raises instead of silently scoring part of a run
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,10 @@ from slamgym.trajectory import Trajectory
 
 MAX_TIME_DIFF = 0.01  # s, the seed toolkit's (and evo's) association window
 MIN_COVERAGE = 0.9  # below this an evaluation scores too little of the run to compare
+
+
+def _is_real(value) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
 
 
 class SyncError(ValueError):
@@ -99,9 +104,9 @@ def associate(
 
     Raises :class:`SyncError` when fewer than two poses match or ``coverage < min_coverage``.
     """
-    if not max_diff >= 0:
+    if not (_is_real(max_diff) and max_diff >= 0):
         raise SyncError(f"max_diff = {max_diff!r} s; expected a time difference >= 0")
-    if not 0.0 <= min_coverage <= 1.0:
+    if not (_is_real(min_coverage) and 0.0 <= min_coverage <= 1.0):
         raise SyncError(f"min_coverage = {min_coverage!r}; expected a fraction in [0, 1]")
     est_short = len(est) <= len(gt)  # evo: the estimate leads unless strictly longer
     short, long = (est, gt) if est_short else (gt, est)
