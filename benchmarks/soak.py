@@ -12,7 +12,10 @@ episodes reset as they end, the way a data-generation or training process runs:
 
 Every ``--sample-every`` steps it records the process's resident memory (RSS: psutil when
 installed, else ``/proc/self/statm``) and the Python heap traced by ``tracemalloc`` (started
-before the env is built, so the baseline holds the env). Growth is measured from the sample at
+before the env is built, so the baseline holds the env), each after a full ``gc.collect()``:
+cyclic garbage the collector has not reached yet would otherwise look like a slow leak (the
+first navigate soak, without it, grew 0.8 % traced and 0.15 % RSS that way; with it, by the
+samples list's ~0.2 KB a sample). Growth is measured from the sample at
 the end of the warm-up (``--warmup``, 10 % of the steps) to the last sample, as a fraction of
 the warm-up sample; caches, JIT compilation and the first allocations settle in the warm-up.
 Physics warnings are MuJoCo's ``data.warning[*].number`` counters, all warning types summed,
@@ -31,6 +34,7 @@ figures (``.md``: a table for docs/performance.md). It takes tens of minutes at 
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import sys
@@ -55,10 +59,13 @@ PAGE = os.sysconf("SC_PAGE_SIZE")
 N_WARNINGS = int(mujoco.mjtWarning.mjNWARNING)  # every warning type
 
 
+_PROCESS = psutil.Process() if psutil is not None else None  # one: each new one is garbage
+
+
 def rss_bytes() -> int:
     """Resident set size of this process."""
-    if psutil is not None:
-        return int(psutil.Process().memory_info().rss)
+    if _PROCESS is not None:
+        return int(_PROCESS.memory_info().rss)
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * PAGE
 
@@ -114,6 +121,7 @@ def soak(kind, steps, warmup, every, scenario, laps, seed, trace=True) -> dict:
     warnings, errors, episodes = 0, 0, 1
 
     def sample(step: int) -> None:
+        gc.collect()  # live memory only: garbage the collector has not reached yet is no leak
         traced = tracemalloc.get_traced_memory()[0]
         samples.append((step, time.perf_counter() - start_wall, rss_bytes(), traced))
 
