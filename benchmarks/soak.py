@@ -24,8 +24,9 @@ too and the episode reset.
 
 Limits: memory growth (RSS and tracemalloc) below ``--max-growth`` (5 %) and zero physics
 warnings; the exit status is 1 when either fails. ``--out FILE.json`` or ``FILE.md`` writes the
-figures (``.md``: a table for docs/performance.md). It takes tens of minutes at the default size
-(SlamEnv ~10-15 ms a step on one core); run it in the background::
+figures (``.md``: a table for docs/performance.md). At the default size SlamEnv takes ~45 CPU
+minutes (~27 ms a step with tracemalloc on, ~13 without), NavigateEnv ~4; on a busy 2-core
+machine the whole run took 1 h 50 min (docs/performance.md). Run it in the background::
 
     MUJOCO_GL=egl nohup nice -n 19 .venv/bin/python benchmarks/soak.py --env both \\
         --out soak.json > soak.log 2>&1 &
