@@ -34,6 +34,7 @@ from slamgym.rosbag.errors import (
 from slamgym.rosbag.extrinsics import chain, read_extrinsics_yaml, tf_tree
 from slamgym.rosbag.layout import BagLayout
 from slamgym.rosbag.poses import POSE_TYPES, PoseTrack, message_pose
+from slamgym.rosbag.reader import checked_messages
 
 CLOUD = "sensor_msgs/msg/PointCloud2"
 IMU = "sensor_msgs/msg/Imu"
@@ -123,25 +124,9 @@ class ForeignBagReader:
     def _messages(self, topics) -> Iterator[tuple[str, str, int, object]]:
         """(topic, type, log ns, message) in log-time order; errors name the message."""
         conns = [c for c in self.reader.connections if c.topic in topics]
-        it = self.reader.messages(connections=conns)
-        count = 0
-        while True:
-            try:
-                conn, ns, raw = next(it)
-            except StopIteration:
-                return
-            except Exception as exc:
-                raise BagError(
-                    f"{self.path}: unreadable after message {count}, truncated or corrupt: {exc}"
-                ) from exc
-            try:
-                msg = self.reader.deserialize(raw, conn.msgtype)
-            except Exception as exc:
-                raise BagError(
-                    f"{self.path}: {conn.topic} message logged at {ns} ns does not decode as "
-                    f"{conn.msgtype} (corrupt?): {exc}"
-                ) from exc
-            count += 1
+        for conn, ns, msg in checked_messages(
+            self.path, self.reader, conns, self.reader.deserialize
+        ):
             yield conn.topic, conn.msgtype, ns, msg
 
     def _first(self, topic: str):

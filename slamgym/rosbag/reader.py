@@ -24,6 +24,35 @@ from slamgym.rosbag.record import METADATA_FILE, PARTIAL_NOTE, PARTIAL_SUFFIX
 REQUIRED = (M.SCAN, M.IMU, M.JOINT_STATES, M.GROUND_TRUTH, M.TF_STATIC)
 
 
+def checked_messages(
+    path, reader, connections, deserialize
+) -> Iterator[tuple[object, int, object]]:
+    """(connection, log time ns, message) of ``connections`` from a rosbags ``reader``, in
+    log-time order; a truncated bag or a message that does not decode is a :class:`BagError`
+    naming ``path``, the message and its time."""
+    it = reader.messages(connections=connections)
+    count, last = 0, None
+    while True:
+        try:
+            conn, ns, raw = next(it)
+        except StopIteration:
+            return
+        except Exception as exc:
+            raise BagError(
+                f"{path}: unreadable after message {count} (log time {last} ns), "
+                f"truncated or corrupt: {exc}"
+            ) from exc
+        try:
+            msg = deserialize(raw, conn.msgtype)
+        except Exception as exc:
+            raise BagError(
+                f"{path}: {conn.topic} message at {ns} ns does not decode as "
+                f"{conn.msgtype} (corrupt?): {exc}"
+            ) from exc
+        count, last = count + 1, ns
+        yield conn, ns, msg
+
+
 @dataclass
 class Step:
     """What one revolution (or, with ``scan is None``, the start) left in the bag.
@@ -93,27 +122,9 @@ class BagReader:
 
     def _messages(self, topics) -> Iterator[tuple[str, int, object]]:
         """(topic, log time ns, message), in log-time order; errors name the message."""
-        conns = self._connections(topics)
-        it = self.reader.messages(connections=conns)
-        count, last = 0, None
-        while True:
-            try:
-                conn, ns, raw = next(it)
-            except StopIteration:
-                return
-            except Exception as exc:
-                raise BagError(
-                    f"{self.path}: unreadable after message {count} (log time {last} ns), "
-                    f"truncated or corrupt: {exc}"
-                ) from exc
-            try:
-                msg = M.deserialize(raw, conn.msgtype)
-            except Exception as exc:
-                raise BagError(
-                    f"{self.path}: {conn.topic} message at {ns} ns does not decode as "
-                    f"{conn.msgtype} (corrupt?): {exc}"
-                ) from exc
-            count, last = count + 1, ns
+        for conn, ns, msg in checked_messages(
+            self.path, self.reader, self._connections(topics), M.deserialize
+        ):
             yield conn.topic, ns, msg
 
     def _extrinsics(self) -> dict[str, np.ndarray]:
