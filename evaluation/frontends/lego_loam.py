@@ -2,9 +2,11 @@
 
 Per scan (``update``):
 
-1. odometry: the ``lidar`` front-end (LeGO-LOAM's imageProjection and featureAssociation:
-   range image, ground, segmentation, features, two-step scan-to-scan LM) gives odom <- scan
-   and the scan's corner (less sharp), surface (less flat) and outlier clouds, deskewed to the
+1. odometry: the ``lidar-inertial`` front-end (LeGO-LOAM's imageProjection and
+   featureAssociation: range image, ground, segmentation, features, two-step scan-to-scan LM,
+   with the gyro's rotation as the deskew and the initial guess, as featureAssociation uses the
+   IMU whenever one publishes; ``imu=False``: the LiDAR-only ``lidar``) gives odom <- scan and
+   the scan's corner (less sharp), surface (less flat) and outlier clouds, deskewed to the
    revolution's end;
 2. mapping, once ``mapping_interval`` s (LeGO-LOAM's 0.3 s) have passed since the last
    (``lego.scan_to_map``, ``lego.local_map``, ``lego.keyframes``): the clouds voxelised (corners
@@ -41,13 +43,14 @@ _EPS = 1e-6  # s; scan times are sums of 0.1 s steps
 
 
 class LegoLoam(Frontend):
-    """LeGO-LOAM: ``lidar`` odometry plus mapping (see the module docstring).
+    """LeGO-LOAM: ``lidar-inertial`` odometry plus mapping (see the module docstring).
 
     Args (units): ``mapping_interval`` (s), ``keyframe_distance`` (m), ``map_radius`` (m),
     ``corner_voxel``, ``surface_voxel`` (m), ``mapping_iterations``, ``degeneracy_threshold``
-    (mapping's eigenvalue threshold), ``loop_closure`` (bool), ``imu`` (the odometry is
-    ``lidar-inertial``), ``imu_attitude_weight`` (0: no IMU attitude blending),
-    ``odometry_options``: keyword arguments of the odometry front-end.
+    (mapping's eigenvalue threshold), ``loop_closure`` (bool), ``imu`` (True, the default: the
+    odometry is ``lidar-inertial``; False: ``lidar``, no IMU in the odometry),
+    ``imu_attitude_weight`` (0: no IMU attitude blending), ``odometry_options``: keyword
+    arguments of the odometry front-end.
     """
 
     name = "lego-loam"
@@ -62,7 +65,7 @@ class LegoLoam(Frontend):
         mapping_iterations: int = 10,
         degeneracy_threshold: float = 100.0,
         loop_closure: bool = False,
-        imu: bool = False,
+        imu: bool = True,
         imu_attitude_weight: float = attitude.LEGO_WEIGHT,
         odometry_options: dict[str, Any] | None = None,
     ) -> None:

@@ -30,7 +30,7 @@ def test_config_and_protocol_errors():
         fe.update(EMPTY, 0.0)
     fe.reset(room.SPEC)
     cfg = json.loads(json.dumps(fe.config()))
-    assert cfg["mapping_interval"] == 0.3 and cfg["odometry"]["name"] == "lidar"
+    assert cfg["mapping_interval"] == 0.3 and cfg["odometry"]["name"] == "lidar-inertial"
     np.testing.assert_array_equal(fe.update(EMPTY, 0.0), np.eye(4))
     with pytest.raises(ValueError, match="keyframe_distance"):
         make_frontend("lego-loam", keyframe_distance=0.0)
