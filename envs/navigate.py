@@ -15,6 +15,7 @@ from slamgym.envs.actions import action_pair
 from slamgym.envs.collision import CollisionTest, RobotFootprint
 from slamgym.envs.conditions import edits_scene
 from slamgym.envs.free_space import FreeSpace, build_free_space, draw_task, scenario_free_space
+from slamgym.envs.navigate_args import check_arguments
 from slamgym.envs.scene_edits import flat_model
 from slamgym.envs.sensor_rig import SensorRig
 from slamgym.envs.sim import HallSim, parse_start_pose, pose_matrix, tipped_over
@@ -160,28 +161,10 @@ class NavigateEnv(gym.Env):
     ) -> None:
         self.realism = realism_profile(profile)
         self.variation = variation_profile(variation)
-        lo, hi = _pair(goal_distance, "goal_distance")
-        _positive(goal_tolerance, "goal_tolerance")
-        _positive(scan_range, "scan_range")
-        if not (isinstance(max_steps, int) and max_steps >= 1):
-            raise ValueError(f"max_steps = {max_steps!r}; expected an integer >= 1")
-        if not 0 < max_linear_speed <= C.MAX_LINEAR_SPEED:
-            raise ValueError(
-                f"max_linear_speed = {max_linear_speed!r}; expected (0, {C.MAX_LINEAR_SPEED}] m/s"
-            )
-        if not 0 < max_angular_speed <= C.MAX_ANGULAR_SPEED:
-            raise ValueError(
-                f"max_angular_speed = {max_angular_speed!r}; expected (0, "
-                f"{C.MAX_ANGULAR_SPEED}] rad/s"
-            )
-        if pose_source not in ("ground_truth", "slam"):
-            raise ValueError(f"pose_source = {pose_source!r}; expected 'ground_truth' or 'slam'")
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode = {render_mode!r}; expected None or 'rgb_array'")
-        if scan_noise_std is not None and not (
-            isinstance(scan_noise_std, int | float) and scan_noise_std >= 0
-        ):
-            raise ValueError(f"scan_noise_std = {scan_noise_std!r}; expected a number >= 0 (m)")
+        lo, hi = check_arguments(
+            goal_distance, goal_tolerance, scan_range, max_steps, max_linear_speed,
+            max_angular_speed, pose_source, render_mode, scan_noise_std,
+        )  # fmt: skip
         conditions = {
             "pedestrians": pedestrians, "pedestrian_speed": pedestrian_speed,
             "zone_friction": zone_friction, "ramp_angle": ramp_angle,
@@ -414,18 +397,3 @@ class NavigateEnv(gym.Env):
         if self.sensors is not None:
             self.sensors.close()
         self.sim.close()
-
-
-def _pair(value, name: str) -> tuple[float, float]:
-    try:
-        lo, hi = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r}; expected (min m, max m)") from None
-    if not (0 < lo <= hi and math.isfinite(hi)):
-        raise ValueError(f"{name} = {value!r}; expected 0 < min <= max (m)")
-    return lo, hi
-
-
-def _positive(value, name: str) -> None:
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} = {value!r}; expected a positive number")
