@@ -64,7 +64,8 @@ def test_frontend_sets_default_is_the_eight_systems_and_all_adds_the_variants():
     ]
     every = frontend_list("all")
     assert every == list(FRONTENDS)
-    assert {"vineslam-wheel", "vineslam-lidar-inertial"} <= set(every) - set(default)
+    extra = {"vineslam-wheel", "vineslam-lidar-inertial", "vineslam-pgo"}
+    assert extra <= set(every) - set(default)
 
 
 def test_render_writes_the_picture(tmp_path, capsys):

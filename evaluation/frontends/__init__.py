@@ -80,6 +80,19 @@ def make_vineslam_lidar_inertial(**kw) -> Frontend:
     return _vineslam("lidar-inertial", kw)
 
 
+def make_vineslam_pgo(prior: str = "lidar", odometry_options: dict | None = None, **kw) -> Frontend:
+    """slamgym-pgo over the vineslam particle filter (the seed's future work, issue #19): the
+    filter on odometry ``prior`` is the graph's odometry; ``odometry_options`` go to the filter,
+    keywords to :class:`~.pgo.config.PgoConfig` (docs/vineslam.md)."""
+    from slamgym.evaluation.frontends.slamgym_pgo import SlamgymPgo
+
+    options = dict(odometry_options or {})
+    if "prior" in options:
+        raise ValueError("vineslam-pgo takes its filter's prior as prior=, not in odometry_options")
+    options["prior"] = prior
+    return SlamgymPgo("vineslam", options, name="vineslam-pgo", **kw)
+
+
 FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "wheel": make_wheel,
     "kiss-icp": make_kiss_icp,
@@ -92,10 +105,12 @@ FRONTENDS: dict[str, Callable[..., Frontend]] = {
     "vineslam-wheel": make_vineslam_wheel,
     "vineslam-lidar": make_vineslam_lidar,
     "vineslam-lidar-inertial": make_vineslam_lidar_inertial,
+    "vineslam-pgo": make_vineslam_pgo,
 }
 
 # The systems of the benchmark (docs/design.md), the bench's default; the vineslam-<prior>
-# variants are for the prior comparison and run only when named (or with "all").
+# variants (the prior comparison) and vineslam-pgo (the seed's future work, built from two of
+# the eight) run only when named (or with "all").
 BENCHMARK_FRONTENDS = (
     "wheel",
     "kiss-icp",
@@ -130,6 +145,7 @@ __all__ = [
     "make_vineslam",
     "make_vineslam_lidar",
     "make_vineslam_lidar_inertial",
+    "make_vineslam_pgo",
     "make_vineslam_wheel",
     "make_wheel",
     "imu_samples",

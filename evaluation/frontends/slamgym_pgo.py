@@ -62,6 +62,7 @@ class SlamgymPgo(Frontend):
     ``odometry``: a registry name or a :class:`Frontend`; ``odometry_options``: the named
     front-end's keyword arguments (default: its ``DEFAULT_ODOMETRY_OPTIONS``, else none).
     ``config``: a :class:`PgoConfig`; keyword ``params`` set its fields (over ``config``'s).
+    ``name``: the name its ``config()`` gives (a system built on it, e.g. ``vineslam-pgo``).
     ``stats`` counts keyframes, loop-closure outcomes and factors since the last reset.
     """
 
@@ -73,8 +74,13 @@ class SlamgymPgo(Frontend):
         odometry_options: dict[str, Any] | None = None,
         *,
         config: PgoConfig | None = None,
+        name: str | None = None,
         **params: Any,
     ) -> None:
+        if name is not None:
+            if not isinstance(name, str) or not name:
+                raise TypeError(f"name = {name!r}; expected a non-empty string")
+            self.name = name
         if config is None:
             config = PgoConfig(**params)
         elif isinstance(config, PgoConfig):

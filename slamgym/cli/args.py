@@ -143,8 +143,8 @@ def add_frontends(p: argparse.ArgumentParser) -> None:
         default="default",
         help="comma-separated names, 'default' (the eight benchmark systems: wheel, kiss-icp, "
         "lidar, lidar-inertial, lego-loam, vineslam, kiss-slam, slamgym-pgo) or 'all' (also the "
-        "vineslam-<prior> variants); a name may be an installed entry point of the group "
-        "'slamgym.frontends' or 'package.module:factory' (importable from here, e.g. "
+        "vineslam-<prior> variants and vineslam-pgo); a name may be an installed entry point of "
+        "the group 'slamgym.frontends' or 'package.module:factory' (importable from here, e.g. "
         "examples.my_frontend:make)",
     )
 

@@ -1,0 +1,120 @@
+"""vineslam-pgo: slamgym-pgo's graph over the vineslam particle filter. The registry builds it
+from the two front-ends' own parts; on a short episode without a loop the graph reproduces the
+filter (the planted-loop and look-alike tests of the graph are in tests/evaluation/pgo/)."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from slamgym.agents import RouteFollower
+from slamgym.evaluation.frontends import (
+    BENCHMARK_FRONTENDS,
+    FRONTENDS,
+    FrontendSpec,
+    make_frontend,
+)
+from slamgym.evaluation.frontends.slamgym_pgo import SlamgymPgo
+from slamgym.evaluation.frontends.vineslam import VineSlam
+from slamgym.realism import Realism
+
+
+def test_registry_builds_the_graph_over_the_filter():
+    fe = make_frontend("vineslam-pgo")
+    assert isinstance(fe, SlamgymPgo) and isinstance(fe.odometry, VineSlam)
+    cfg = json.loads(json.dumps(fe.config()))
+    assert cfg["name"] == "vineslam-pgo" and cfg["odometry"] == "vineslam"
+    assert cfg["odometry_config"]["name"] == "vineslam"
+    assert cfg["odometry_config"]["prior"] == "lidar"  # vineslam's, the best prior measured
+    assert cfg["odometry_config"]["fallback"] == "wheel"
+    assert cfg["wheel"] == "degenerate" and cfg["attitude"] == "imu"  # slamgym-pgo's defaults
+    assert fe.requires() == fe.odometry.requires() | {"lidar", "wheels", "imu"}
+    assert make_frontend("slamgym-pgo").config()["name"] == "slamgym-pgo"  # not renamed
+    # the prior, the filter's options and the graph's parameters reach their parts
+    options = {"particles": 7}
+    fe = make_frontend("vineslam-pgo", prior="wheel", odometry_options=options, wheel="off")
+    cfg = fe.config()
+    assert cfg["odometry_config"]["prior"] == "wheel" and cfg["odometry_config"]["gyro"] is True
+    assert cfg["odometry_config"]["particles"] == 7 and cfg["wheel"] == "off"
+    assert fe.requires() == {"lidar", "wheels", "imu"}  # the wheel prior's gyro needs the IMU
+    no_imu = make_frontend(
+        "vineslam-pgo", prior="wheel", odometry_options={"gyro": False}, attitude="off"
+    )
+    assert no_imu.requires() == {"lidar", "wheels"}  # the wheel prior; the graph's wheel factors
+    # run when named or with "all" (every registered name), not in the default eight
+    assert "vineslam-pgo" in FRONTENDS and "vineslam-pgo" not in BENCHMARK_FRONTENDS
+
+
+def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="prior must be one of wheel, lidar, lidar-inertial"):
+        make_frontend("vineslam-pgo", prior="gps")
+    with pytest.raises(ValueError, match="prior="):
+        make_frontend("vineslam-pgo", odometry_options={"prior": "wheel"})
+    with pytest.raises(ValueError, match="particles"):
+        make_frontend("vineslam-pgo", odometry_options={"particles": 0})
+    with pytest.raises(ValueError, match="wheel = 'sometimes'"):
+        make_frontend("vineslam-pgo", wheel="sometimes")
+    with pytest.raises(TypeError, match="name = 3"):
+        SlamgymPgo("wheel", name=3)
+
+
+def test_without_a_loop_the_graph_follows_the_filter():
+    """6 s of a Static lap (~3 m from rest) on the uneven floor: with the graph's own factors
+    off, every output and every keyframe is the filter's pose at that scan; with its defaults
+    the graph keeps the filter's x, y and holds z better."""
+    env = gym.make("slamgym/Static-v0", laps=0.1, max_episode_steps=60, profile=Realism.realistic())
+    plain = make_frontend(
+        "vineslam-pgo",
+        prior="wheel",
+        odometry_options={"particles": 20},
+        wheel="off",
+        attitude="off",
+        ground=False,
+        floor=False,
+    )
+    full = make_frontend("vineslam-pgo", prior="wheel", odometry_options={"particles": 20})
+    filter_poses = []
+    update = plain.odometry.update
+
+    def spy(obs, time):  # the filter's pose, as the graph receives it
+        pose = update(obs, time)
+        filter_poses.append(pose.copy())
+        return pose
+
+    plain.odometry.update = spy
+    obs, info = env.reset(seed=0)
+    spec = FrontendSpec.from_env(env)
+    plain.reset(spec)
+    full.reset(spec)
+    driver = RouteFollower(env.unwrapped)
+    stamps, out, out_full, gt = [], [], [], []
+    T0 = np.linalg.inv(info["ground_truth"]["pose"])
+    done = False
+    while not done:
+        stamps.append(info["time"])
+        gt.append(T0 @ info["ground_truth"]["pose"])
+        out.append(plain.update(obs, info["time"]))
+        out_full.append(full.update(obs, info["time"]))
+        obs, _, term, trunc, info = env.step(driver.act(obs, info))
+        done = term or trunc
+    env.close()
+    out, out_full, filter_poses = np.array(out), np.array(out_full), np.array(filter_poses)
+    assert np.linalg.norm(filter_poses[-1, :2, 3]) > 2.0  # it drove
+    np.testing.assert_allclose(out, filter_poses, atol=1e-6)
+    kf_stamps, kf_poses = plain.keyframe_poses()
+    assert len(kf_stamps) >= 2 and plain.loop_closures() == []
+    index = np.searchsorted(stamps, kf_stamps)
+    np.testing.assert_allclose(np.asarray(stamps)[index], kf_stamps)
+    np.testing.assert_allclose(kf_poses, filter_poses[index], atol=1e-6)
+    # with pgo's defaults (IMU attitude, ground motion, floor level) x, y stay the filter's and
+    # z is held: the filter's z was 0.033 m off after these 3 m, the graph's 0.006 m
+    gt = np.array(gt)
+    gap_xy = np.linalg.norm(out_full[:, :2, 3] - filter_poses[:, :2, 3], axis=1)
+    assert gap_xy.max() < 0.002, gap_xy.max()  # measured 0.2 mm
+    z_err = {
+        "filter": np.abs(filter_poses[:, 2, 3] - gt[:, 2, 3]).max(),
+        "graph": np.abs(out_full[:, 2, 3] - gt[:, 2, 3]).max(),
+    }
+    assert z_err["graph"] < 0.015 and z_err["graph"] < 0.5 * z_err["filter"], z_err
+    assert full.stats["attitude"] == full.stats["keyframes"] - 1 and full.stats["floor"] > 0
