@@ -13,10 +13,13 @@ Per scan (``update``), one stage per comment in :meth:`VineSlam.update`:
    stages, :mod:`.vineslam_pf.features`), semiplanes by RANSAC with convex hulls
    (:mod:`.vineslam_pf.semiplanes`);
 4. predict: each particle moves by ``delta`` plus noise growing with it
-   (:mod:`.vineslam_pf.motion`); with a ``fallback`` odometry (the wheels, for the LiDAR
-   priors) a share of the particles moves by the fallback's motion instead, so when the prior
-   fails (a LiDAR odometry spinning or jumping where the hall gives it no hold) some particles
-   are still where the robot is and the map's likelihood picks them (docs/vineslam.md);
+   (:mod:`.vineslam_pf.motion`) and, in the driving plane, with how far the last scan's
+   weights moved the estimate off the prediction (``slip_gain``: when the wheels spin, the
+   map pulls the estimate back every scan and the cloud widens to where the robot is); with
+   a ``fallback`` odometry (the wheels, for the LiDAR priors) a share of the particles moves
+   by the fallback's motion instead, so when the prior fails (a LiDAR odometry spinning or
+   jumping where the hall gives it no hold) some particles are still where the robot is and
+   the map's likelihood picks them (docs/vineslam.md);
 5. weight: log-likelihood of the features against the voxel-grid map of features and of the
    semiplanes against the mapped semiplanes (:mod:`.vineslam_pf.likelihood`);
 6. estimate: the weighted mean of the particles (or the best one), returned as odom<-base_link;
@@ -117,6 +120,11 @@ class VineSlam(Frontend):
         gyro: the wheel prior's increment takes its roll, pitch and (blended) yaw from the
             gyro, as VineSLAM's does (:mod:`.vineslam_pf.innovation`); default True for the
             wheel prior. The LiDAR priors measure their own rotation (must be False).
+        slip_gain: the proposal's std along body x and y grows by ``slip_gain`` x the distance
+            (m, in that plane) the last scan's weights moved the estimate off the predicted
+            cloud's centre: the map's evidence that the prior's increment is wrong, as when
+            the wheels spin (docs/vineslam.md, Ramp30); default 1 for the wheel prior, 0 (off,
+            not measured) for the LiDAR priors.
         seed: the filter's random generator (noise, RANSAC, resampling).
     """
 
@@ -143,6 +151,7 @@ class VineSlam(Frontend):
         fallback_share: float = 0.2,
         deskew_with: str = "default",
         gyro: bool | str = "default",
+        slip_gain: float | str = "default",
         seed: int = 0,
     ) -> None:
         if prior not in PRIORS:
@@ -185,6 +194,14 @@ class VineSlam(Frontend):
         if gyro and prior != "wheel":
             raise ValueError(f"gyro applies to the wheel prior only, not to prior {prior!r}")
         self.gyro = bool(gyro)
+        if slip_gain == "default":
+            # 1: the next increment may be as wrong as the last one was (a slip lasts many
+            # scans: 0.6 s starting on the uneven floor, ~15 s on Ramp30's slope), so one
+            # standard deviation of the proposal covers the error the map just showed
+            slip_gain = 1.0 if prior == "wheel" else 0.0
+        if not (isinstance(slip_gain, (int, float)) and 0 <= slip_gain < float("inf")):
+            raise ValueError(f"slip_gain must be a finite number >= 0, got {slip_gain!r}")
+        self.slip_gain = float(slip_gain)
         self.prior = make_prior(prior)  # fails now, with a clear message, if it is missing
         self.fallback_name, self.fallback_share = fallback, float(fallback_share)
         if deskew_with == "default":
@@ -214,6 +231,7 @@ class VineSlam(Frontend):
         self._prior_pose: np.ndarray | None = None
         self._pose = np.eye(4)
         self._motion = np.eye(4)  # the estimate's motion over the last scan
+        self.slip = 0.0  # m: how far the last scan's weights moved the estimate
         self.resamples = 0
         self.timing = {}
 
@@ -280,9 +298,10 @@ class VineSlam(Frontend):
         if fb_delta is not None and self.fallback_share > 0:
             fb = self.rng.random(self.n) < self.fallback_share
             propagate(self.particles, fb_delta, DEFAULT_NOISE[self.fallback_name], self.rng, fb)
-        propagate(self.particles, delta, self.noise, self.rng, ~fb)
+        propagate(self.particles, delta, self.noise, self.rng, ~fb, self.slip_gain * self.slip)
         t0 = self._tick("predict", t0)
         # 5. weight
+        predicted = self.particles.weights @ self.particles.t  # the cloud's centre before
         if len(self.corners) + len(self.planars) > 0:
             p = self.particles
             ref = p.mean()
@@ -315,6 +334,10 @@ class VineSlam(Frontend):
         self._tick("map", t0)
         self._motion = np.linalg.inv(self._pose) @ pose
         self._pose = pose
+        # how far this scan's weights moved the estimate off the prediction in the driving
+        # plane (body x, y): the map's evidence that the wheels' increment was wrong (0 while
+        # the map is empty)
+        self.slip = float(np.linalg.norm((R.T @ (t - predicted))[:2]))
         return pose.copy()
 
     def _gyro_rotation(self, obs: dict[str, Any]) -> np.ndarray | None:
@@ -344,6 +367,7 @@ class VineSlam(Frontend):
             "fallback_share": self.fallback_share,
             "deskew_with": self.deskew_with,
             "gyro": self.gyro,
+            "slip_gain": self.slip_gain,
             "particles": self.n,
             "noise": dict(self.noise.__dict__),
             "sigma_point": self.sigma_point,

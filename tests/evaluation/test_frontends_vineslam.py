@@ -27,6 +27,7 @@ def test_registry_names_and_priors():
         assert fe.config()["fallback"] == ("wheel" if lidar else None)
         assert fe.config()["deskew_with"] == ("estimate" if lidar else "prior")
         assert fe.config()["gyro"] == (not lidar)  # VineSLAM's wheel-and-gyro increment
+        assert fe.config()["slip_gain"] == (0.0 if lidar else 1.0)
 
 
 def test_bad_and_missing_prior(monkeypatch):
@@ -45,6 +46,8 @@ def test_bad_and_missing_prior(monkeypatch):
         VineSlam(deskew_with="imu")
     with pytest.raises(ValueError, match="gyro applies to the wheel prior only"):
         VineSlam(prior="lidar", gyro=True)
+    with pytest.raises(ValueError, match="slip_gain must be"):
+        VineSlam(slip_gain=-1.0)
     with pytest.raises(ValueError, match="gyro must be"):
         VineSlam(gyro="yes")
     with pytest.raises(RuntimeError, match="reset"):

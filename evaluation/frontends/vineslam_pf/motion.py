@@ -65,18 +65,25 @@ def propagate(
     noise: MotionNoise,
     rng: np.random.Generator,
     index: np.ndarray | None = None,
+    extra_trans: float = 0.0,
 ) -> ParticleSet:
     """Move every particle (or those at ``index``, an integer or boolean array) by ``delta``
     (4x4 base_link(k-1)<-base_link(k)) and the motion noise, in place; returns the same set.
-    Weights are left unchanged."""
+    ``extra_trans`` (m, >= 0) is added to the standard deviation along body x and y, where
+    the wheels drive and slip (the filter's slip evidence,
+    :class:`~slamgym.evaluation.frontends.vineslam.VineSlam`); z keeps its share of the
+    motion's noise. Weights are left unchanged."""
     delta = np.asarray(delta, dtype=float)
     if delta.shape != (4, 4) or not np.all(np.isfinite(delta)):
         raise MotionError(f"delta must be a finite 4x4 transform, got shape {delta.shape}")
+    if not (math.isfinite(extra_trans) and extra_trans >= 0):
+        raise MotionError(f"extra_trans must be a finite number >= 0 (m), got {extra_trans!r}")
     sel = np.arange(len(particles)) if index is None else np.arange(len(particles))[index]
     n = len(sel)
     s_t, s_r = noise.sigmas(delta)
     off = noise.off_plane_scale
-    rho = rng.normal(0.0, 1.0, (n, 3)) * (s_t * np.array([1.0, 1.0, off]))  # body x, y, z
+    scale = np.array([s_t + extra_trans, s_t + extra_trans, s_t * off])  # body x, y, z
+    rho = rng.normal(0.0, 1.0, (n, 3)) * scale
     phi = rng.normal(0.0, 1.0, (n, 3)) * (s_r * np.array([off, off, 1.0]))  # roll, pitch, yaw
     E = Rotation.from_rotvec(phi).as_matrix()
     # T_i delta [E | rho]: translation t + R (d + R_delta rho), rotation R R_delta E

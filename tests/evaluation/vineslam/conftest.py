@@ -63,3 +63,8 @@ def room_scan():
 @pytest.fixture(scope="session")
 def lidar_extrinsic():
     return extrinsic()
+
+
+@pytest.fixture(scope="session")
+def room_cast():
+    return cast

@@ -43,6 +43,17 @@ def test_noise_scales_with_motion():
     assert spreads[1] == pytest.approx(0.051, rel=0.1)
 
 
+def test_extra_trans_widens_the_driving_plane_only():
+    noise = MotionNoise(floor_trans=0.001, k_tt=0.05, off_plane_scale=0.5)
+    p = ParticleSet.around(np.eye(4), 4000)
+    propagate(p, _delta(0.1, 0.0), noise, np.random.default_rng(3), extra_trans=0.05)
+    s = 0.001 + 0.05 * 0.1
+    assert p.t[:, 0].std() == pytest.approx(s + 0.05, rel=0.1)
+    assert p.t[:, 1].std() == pytest.approx(s + 0.05, rel=0.1)
+    assert p.t[:, 2].std() == pytest.approx(0.5 * s, rel=0.1)  # z: its share of the motion's
+    assert p.xyzrpy()[:, 5].std() < 0.01  # the rotation's noise is not widened
+
+
 def test_off_plane_scale_zero_keeps_planar():
     p = ParticleSet.around(np.eye(4), 500)
     propagate(p, _delta(0.5, 0.2), MotionNoise(off_plane_scale=0.0), np.random.default_rng(2))
@@ -74,3 +85,5 @@ def test_bad_values():
         MotionNoise(k_tt=-1.0)
     with pytest.raises(MotionError, match="4x4"):
         propagate(ParticleSet.around(np.eye(4), 2), np.eye(3), MotionNoise(), None)
+    with pytest.raises(MotionError, match="extra_trans"):
+        propagate(ParticleSet.around(np.eye(4), 2), np.eye(4), MotionNoise(), None, None, -0.1)
