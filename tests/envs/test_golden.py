@@ -2,7 +2,10 @@
 outputs" must keep these hashes, and the realism model must leave the ideal profile as it was.
 A change that means to alter the ideal simulation (physics, sensors, noise) updates them, and
 says so in its commit. The rollouts pin ``variation="none"``, the fixed run: the seeded
-variation (the default) must leave it as it was before variation existed.
+variation (the default) must leave it as it was before variation existed. Two rollouts of the
+realistic profile are pinned too, so that speed-ups of the realism's code (the height-field
+walk, the echo model) keep its output; a change that means to alter the realism updates them
+and says so.
 
 Each hash covers every observation, reward, termination flag and info entry of a short
 seeded rollout: SlamEnv driven by the RouteFollower, NavigateEnv by seeded random actions.
@@ -35,6 +38,10 @@ GOLDEN = {
     "nav/SlipperyZone": "7aa41e31ff8c8e16",
     "nav/Dynamic/slam-wheel": "9ebb50c18d2dd569",
     "nav/Static/slam-kiss": "0e3a80b1626fe524",
+    # the realistic profile (uneven floor, mixed pixels, the unit's draws), taken at d3ba3e1
+    # before the height-field walk was sped up: a speed-up must keep them
+    "realistic/Static": "482cb23ae8e30219",
+    "realistic/SlipperyZone": "ff18f54424a126f6",
 }
 
 
@@ -103,6 +110,12 @@ def test_navigate_on_wheel_odometry_is_unchanged():
 def test_navigate_on_full_sensing_is_unchanged():
     got = nav_rollout_hash("Static", 20, pose_source="slam", frontend="kiss-icp")
     assert got == GOLDEN["nav/Static/slam-kiss"]
+
+
+@pytest.mark.parametrize(("scenario", "steps"), [("Static", 60), ("SlipperyZone", 40)])
+def test_realistic_rollout_is_unchanged(scenario, steps):
+    got = slam_rollout_hash(scenario, steps, profile="realistic")
+    assert got == GOLDEN[f"realistic/{scenario}"]
 
 
 @pytest.mark.parametrize(
