@@ -34,9 +34,8 @@ class HeightFields:
         self._params = np.zeros((n, 7))
         self._shape = np.zeros((n, 2), dtype=np.int64)  # nrow, ncol
         self._adr = np.zeros(n, dtype=np.int64)
-        self._tops_adr = np.zeros(n, dtype=np.int64)
-        heights, tops = [], []
-        offset = top_offset = 0
+        heights = []
+        offset = 0
         for k, g in enumerate(self.geom_ids):
             mat = data.geom_xmat[g].reshape(3, 3)
             if not np.allclose(mat, np.eye(3), atol=1e-12):
@@ -55,19 +54,9 @@ class HeightFields:
             )  # fmt: skip
             self._shape[k] = (nrow, ncol)
             self._adr[k] = offset
-            self._tops_adr[k] = top_offset
-            world = pz + z  # the corners' world heights
-            heights.append(world)
-            # each cell's highest corner: a ray above it where it leaves the cell passes over
-            grid = world.reshape(nrow, ncol)
-            top = np.maximum(
-                np.maximum(grid[:-1, :-1], grid[:-1, 1:]), np.maximum(grid[1:, :-1], grid[1:, 1:])
-            )
-            tops.append(top.ravel())
+            heights.append(z)
             offset += len(z)
-            top_offset += top.size
         self._heights = np.concatenate(heights) if heights else np.zeros(0)
-        self._tops = np.concatenate(tops) if tops else np.zeros(0)
         self._scratch = None  # the normals and faces cast_distances does not return
 
     def __len__(self) -> int:
@@ -77,8 +66,7 @@ class HeightFields:
         if len(self):
             _cast(
                 rays.reshape(-1, 6), t.reshape(-1), normals.reshape(-1, 3), faces.reshape(-1),
-                face_base, self._params, self._shape, self._adr, self._heights, self._tops,
-                self._tops_adr,
+                face_base, self._params, self._shape, self._adr, self._heights,
             )  # fmt: skip
 
     def cast_distances(self, rays, t) -> None:
@@ -89,57 +77,41 @@ class HeightFields:
                 self._scratch = (np.empty((n, 3), np.float32), np.empty(n, np.int64))
             _cast(
                 rays.reshape(-1, 6), t.reshape(-1), *self._scratch, 0, self._params,
-                self._shape, self._adr, self._heights, self._tops, self._tops_adr,
+                self._shape, self._adr, self._heights,
             )  # fmt: skip
 
 
 @njit(cache=True, nogil=True)
 def _triangle(ox, oy, oz, dx, dy, dz, ax, ay, az, bx, by, bz, cx, cy, cz):
-    """Möller-Trumbore: the distance of the ray's hit on triangle abc, inf on a miss."""
+    """Möller-Trumbore: (distance, nx, ny, nz) of the ray's hit on triangle abc (upward unit
+    normal), distance inf on a miss."""
     e1x, e1y, e1z = bx - ax, by - ay, bz - az
     e2x, e2y, e2z = cx - ax, cy - ay, cz - az
     px, py, pz = dy * e2z - dz * e2y, dz * e2x - dx * e2z, dx * e2y - dy * e2x
     det = e1x * px + e1y * py + e1z * pz
     if abs(det) < 1e-15:
-        return math.inf
+        return math.inf, 0.0, 0.0, 1.0
     inv = 1.0 / det
     sx, sy, sz = ox - ax, oy - ay, oz - az
     u = (sx * px + sy * py + sz * pz) * inv
     if u < -1e-12 or u > 1.0 + 1e-12:
-        return math.inf
+        return math.inf, 0.0, 0.0, 1.0
     qx, qy, qz = sy * e1z - sz * e1y, sz * e1x - sx * e1z, sx * e1y - sy * e1x
     v = (dx * qx + dy * qy + dz * qz) * inv
     if v < -1e-12 or u + v > 1.0 + 1e-12:
-        return math.inf
+        return math.inf, 0.0, 0.0, 1.0
     t = (e2x * qx + e2y * qy + e2z * qz) * inv
     if t <= 0.0:
-        return math.inf
-    return t
-
-
-@njit(cache=True, nogil=True)
-def _normal(ax, ay, az, bx, by, bz, cx, cy, cz):
-    """The upward unit normal of triangle abc: computed only for a hit that is kept."""
-    e1x, e1y, e1z = bx - ax, by - ay, bz - az
-    e2x, e2y, e2z = cx - ax, cy - ay, cz - az
+        return math.inf, 0.0, 0.0, 1.0
     nx, ny, nz = e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z, e1x * e2y - e1y * e2x
     norm = math.sqrt(nx * nx + ny * ny + nz * nz)
     if nz < 0.0:
         norm = -norm
-    return nx / norm, ny / norm, nz / norm
-
-
-#: a ray's path through a cell this far (in cells) or more on one side of the cell's diagonal
-#: cannot meet the triangle on the other side; far above the rounding of the path's ends and
-#: Möller-Trumbore's 1e-12 tolerance, so skipping that triangle changes no hit
-_SIDE_MARGIN = 1e-7
-#: ... as long as the ends lie within this (m, along the floor) of the ray's origin: further
-#: out (a nearly vertical ray's far DDA steps) their rounding could reach the margin
-_SIDE_REACH_M = 1e3
+    return t, nx / norm, ny / norm, nz / norm
 
 
 @njit(cache=True, nogil=True)
-def _cast(rays, t, normals, faces, face_base, params, shape, adr, heights, tops, tops_adr):
+def _cast(rays, t, normals, faces, face_base, params, shape, adr, heights):
     for r in range(rays.shape[0]):
         ox, oy, oz = float(rays[r, 0]), float(rays[r, 1]), float(rays[r, 2])
         dx, dy, dz = float(rays[r, 3]), float(rays[r, 4]), float(rays[r, 5])
@@ -178,59 +150,37 @@ def _cast(rays, t, normals, faces, face_base, params, shape, adr, heights, tops,
             ty = (next_y - oy) / dy if dy != 0.0 else math.inf
             ddx = cx / abs(dx) if dx != 0.0 else math.inf
             ddy = cy / abs(dy) if dy != 0.0 else math.inf
-            base, top_base = adr[k], tops_adr[k]
-            # where the path enters the first cell: the later of its x and y slabs' entries
-            t_in = max(
-                (x0 + (j + (0 if dx > 0 else 1)) * cx - ox) / dx if dx != 0.0 else -math.inf,
-                (y0 + (i + (0 if dy > 0 else 1)) * cy - oy) / dy if dy != 0.0 else -math.inf,
-            )
-            margin = _SIDE_MARGIN * cx * cy
+            base = adr[k]
             while True:
+                ax, ay = x0 + j * cx, y0 + i * cy
+                h00 = z0 + heights[base + i * ncol + j]
+                h01 = z0 + heights[base + i * ncol + j + 1]
+                h10 = z0 + heights[base + (i + 1) * ncol + j]
+                h11 = z0 + heights[base + (i + 1) * ncol + j + 1]
                 t_cell = min(tx, ty)
                 # descending, the ray is lowest where it leaves the cell: above all four
-                # corners there (the cell's top), it passes over the cell
+                # corners there, it passes over the cell
                 low = oz + dz * min(t_cell, t1)
-                if not low > tops[top_base + i * (ncol - 1) + j]:
-                    ax, ay = x0 + j * cx, y0 + i * cy
-                    h00 = heights[base + i * ncol + j]
-                    h01 = heights[base + i * ncol + j + 1]
-                    h10 = heights[base + (i + 1) * ncol + j]
-                    h11 = heights[base + (i + 1) * ncol + j + 1]
-                    # which side of the (0,0)-(1,1) diagonal the path crosses the cell on:
-                    # s > 0 below it (triangle 0), s < 0 above it (triangle 1)
-                    ta = t_in if t_in > -math.inf else t0
-                    tb = t_cell if t_cell < math.inf else ta
-                    sa = (ox - ax + ta * dx) * cy - (oy - ay + ta * dy) * cx
-                    sb = (ox - ax + tb * dx) * cy - (oy - ay + tb * dy) * cx
-                    if max(abs(ta), abs(tb)) * (abs(dx) + abs(dy)) > _SIDE_REACH_M:
-                        sa, sb = math.inf, -math.inf  # too far out to trust: test both
-                    # the two triangles (0,0)-(0,1)-(1,1) and (0,0)-(1,1)-(1,0), as MuJoCo
-                    # splits, in that order
-                    if max(sa, sb) >= -margin:
+                above = low > max(max(h00, h01), max(h10, h11))
+                # the two triangles (0,0)-(0,1)-(1,1) and (0,0)-(1,1)-(1,0), as MuJoCo splits
+                for tri in range(0 if above else 2):
+                    if tri == 0:
                         hit = _triangle(
                             ox, oy, oz, dx, dy, dz, ax, ay, h00, ax + cx, ay, h01,
                             ax + cx, ay + cy, h11,
                         )  # fmt: skip
-                        if hit < best:
-                            best = hit
-                            t[r] = best
-                            n = _normal(ax, ay, h00, ax + cx, ay, h01, ax + cx, ay + cy, h11)
-                            normals[r, 0], normals[r, 1], normals[r, 2] = n
-                            faces[r] = face_base + k
-                    if min(sa, sb) <= margin:
+                    else:
                         hit = _triangle(
                             ox, oy, oz, dx, dy, dz, ax, ay, h00, ax + cx, ay + cy, h11,
                             ax, ay + cy, h10,
                         )  # fmt: skip
-                        if hit < best:
-                            best = hit
-                            t[r] = best
-                            n = _normal(ax, ay, h00, ax + cx, ay + cy, h11, ax, ay + cy, h10)
-                            normals[r, 0], normals[r, 1], normals[r, 2] = n
-                            faces[r] = face_base + k
+                    if hit[0] < best:
+                        best = hit[0]
+                        t[r] = best
+                        normals[r, 0], normals[r, 1], normals[r, 2] = hit[1], hit[2], hit[3]
+                        faces[r] = face_base + k
                 if t_cell > t1 or t_cell >= best:
                     break
-                t_in = t_cell
                 if tx < ty:
                     j += step_j
                     tx += ddx
