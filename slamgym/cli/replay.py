@@ -8,18 +8,19 @@ from pathlib import Path
 
 from slamgym.cli.args import add_frontends, add_rerun, open_viewer, would_overwrite
 
-LAYOUT_OPTIONS = (
-    "lidar_topic",
-    "imu_topic",
-    "odom_topic",
-    "gt_topic",
-    "gt",
-    "extrinsics",
-    "base_frame",
-    "lidar_model",
-    "lidar_rate",
-    "scan_stamp",
-)
+# replay's options -> the BagLayout fields they set
+LAYOUT_FIELDS = {
+    "lidar_topic": "lidar_topic",
+    "imu_topic": "imu_topic",
+    "odom_topic": "odom_topic",
+    "gt_topic": "gt_topic",
+    "gt": "gt_file",
+    "extrinsics": "extrinsics_file",
+    "base_frame": "base_frame",
+    "lidar_model": "lidar_model",
+    "lidar_rate": "lidar_rate_hz",
+    "scan_stamp": "scan_stamp",
+}
 
 
 def add_parser(sub) -> None:
@@ -93,26 +94,17 @@ def add_parser(sub) -> None:
 
 
 def layout_from_args(args: argparse.Namespace):
-    """The BagLayout the options give, or None when none is set (BAG read as it is)."""
+    """The BagLayout the options give, or None when all are at BagLayout's defaults and BAG is
+    not a ROS 1 .bag (BAG read as it is)."""
+    from dataclasses import fields
+
     from slamgym.rosbag.layout import BagLayout
 
-    defaults = {"base_frame": "base_link", "lidar_model": "vlp16", "lidar_rate": 10.0}
-    defaults["scan_stamp"] = "start"
-    given = any(getattr(args, k) not in (None, defaults.get(k)) for k in LAYOUT_OPTIONS)
-    if not given and Path(args.bag).suffix != ".bag":
+    defaults = {f.name: f.default for f in fields(BagLayout)}
+    given = {field: getattr(args, option) for option, field in LAYOUT_FIELDS.items()}
+    if given == {field: defaults[field] for field in given} and Path(args.bag).suffix != ".bag":
         return None
-    return BagLayout(
-        lidar_topic=args.lidar_topic,
-        imu_topic=args.imu_topic,
-        odom_topic=args.odom_topic,
-        gt_topic=args.gt_topic,
-        gt_file=args.gt,
-        extrinsics_file=args.extrinsics,
-        base_frame=args.base_frame,
-        lidar_model=args.lidar_model,
-        lidar_rate_hz=args.lidar_rate,
-        scan_stamp=args.scan_stamp,
-    )
+    return BagLayout(**given)
 
 
 def run(args: argparse.Namespace) -> int:
