@@ -231,7 +231,7 @@ class VineSlam(Frontend):
         self._prior_pose: np.ndarray | None = None
         self._pose = np.eye(4)
         self._motion = np.eye(4)  # the estimate's motion over the last scan
-        self.slip = 0.0  # m: how far the last scan's weights moved the estimate
+        self.slip = 0.0  # m: how far the last scan's weights moved the estimate (0: slip_gain 0)
         self.resamples = 0
         self.timing = {}
 
@@ -301,7 +301,8 @@ class VineSlam(Frontend):
         propagate(self.particles, delta, self.noise, self.rng, ~fb, self.slip_gain * self.slip)
         t0 = self._tick("predict", t0)
         # 5. weight
-        predicted = self.particles.weights @ self.particles.t  # the cloud's centre before
+        if self.slip_gain > 0:  # the cloud's centre before the weights (slip evidence)
+            predicted = self.particles.weights @ self.particles.t
         if len(self.corners) + len(self.planars) > 0:
             p = self.particles
             ref = p.mean()
@@ -337,7 +338,8 @@ class VineSlam(Frontend):
         # how far this scan's weights moved the estimate off the prediction in the driving
         # plane (body x, y): the map's evidence that the wheels' increment was wrong (0 while
         # the map is empty)
-        self.slip = float(np.linalg.norm((R.T @ (t - predicted))[:2]))
+        if self.slip_gain > 0:
+            self.slip = float(np.linalg.norm((R.T @ (t - predicted))[:2]))
         return pose.copy()
 
     def _gyro_rotation(self, obs: dict[str, Any]) -> np.ndarray | None:
