@@ -50,7 +50,7 @@ class LegoLoam(Frontend):
     (mapping's eigenvalue threshold), ``loop_closure`` (bool), ``imu`` (True, the default: the
     odometry is ``lidar-inertial``; False: ``lidar``, no IMU in the odometry),
     ``imu_attitude_weight`` (0: no IMU attitude blending), ``odometry_options``: keyword
-    arguments of the odometry front-end.
+    arguments of the odometry front-end (``wall_planes`` False unless given: LeGO-LOAM's).
     """
 
     name = "lego-loam"
@@ -91,7 +91,9 @@ class LegoLoam(Frontend):
                 f"mapping_interval must be >= 0 s and mapping_iterations >= 1, got "
                 f"{mapping_interval!r}, {mapping_iterations!r}"
             )
-        self.odometry_options = dict(odometry_options or {})
+        # LeGO-LOAM's featureAssociation: edges alone in the x, y, yaw step (the mapping has
+        # the walls); ``lidar`` adds wall planes by default
+        self.odometry_options = {"wall_planes": False, **(odometry_options or {})}
         odometry = LidarInertialOdometry if self.params["imu"] else LidarOdometry
         self.odometry = odometry(**self.odometry_options)
         self.spec: FrontendSpec | None = None

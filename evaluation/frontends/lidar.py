@@ -12,11 +12,15 @@ Per scan (``update``), with the stage modules of ``slamgym.evaluation.frontends.
 5. ``association`` + ``optimization``: the motion T = S(k-1) <- S(k) between the ends of two
    consecutive revolutions; flat floor points against the previous floor (plane residuals:
    roll, pitch, z), then sharp points against the previous edges (line residuals: x, y,
-   yaw), in ``rounds`` alternations, each re-associating with the current estimate. With
+   yaw) and, with ``wall_planes`` (the default), wall points against the previous scan's
+   walls (plane residuals, LOAM's planar points off the floor: LeGO-LOAM's two-step split
+   gives the walls to neither step, and in a corridor the few far edges left y and yaw free),
+   in ``rounds`` alternations, each re-associating with the current estimate. With
    fewer than ``MIN_MATCHES`` floor matches (no level floor in view, e.g. while pitching
    onto a ramp) the motion's roll, pitch and z are taken as zero (``lidar-inertial``: the
-   gyro's roll and pitch). This scan's edge and floor maps, for the next scan, are deskewed
-   with the final T;
+   gyro's roll and pitch). This scan's edge and planar maps, for the next scan, are deskewed
+   with the final T; the planar map is thinned to the centroid of each 0.2 m cube and ring
+   (LeGO-LOAM's voxel grid; ``features.voxel_centroids`` says why not one point per cube);
 6. ``integration``: the chained pose, reported for base_link. The first scan only becomes the
    reference (the robot starts at rest); the estimate refers to the end of each revolution,
    which is the observation's ``time``.
@@ -25,13 +29,14 @@ The initial guess of T is the previous T (constant velocity).
 
 Defaults are LeGO-LOAM's for the VLP-16 (7 ground ring pairs, 10 deg, 60 deg segmentation,
 clusters >= 30 points, 6 regions, 2 / 20 / 4 features, 0.1 edge and flat thresholds, less-flat
-points voxelised at 0.2 m, degeneracy threshold 10), except ``rounds`` and the edge lines'
-spread test (``edge_spread_m``: the forward bias's cause); docs/frontends.md and
-docs/lego_loam.md have the measurements.
+points voxelised at 0.2 m, degeneracy threshold 10), except ``rounds``, the edge lines'
+spread test (``edge_spread_m``: the forward bias's cause) and the wall planes
+(``wall_planes``: the corridor); docs/frontends.md and docs/lego_loam.md have the measurements.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -41,13 +46,15 @@ from slamgym.evaluation.frontends.base import Frontend, FrontendSpec
 from slamgym.evaluation.frontends.loam import optimization as opt
 from slamgym.evaluation.frontends.loam.association import RingCloud, match_edges, match_planes
 from slamgym.evaluation.frontends.loam.deskew import constant_motion
-from slamgym.evaluation.frontends.loam.features import Features, extract_features
+from slamgym.evaluation.frontends.loam.features import Features, extract_features, voxel_centroids
 from slamgym.evaluation.frontends.loam.ground import extract_ground
 from slamgym.evaluation.frontends.loam.integration import PoseIntegrator
 from slamgym.evaluation.frontends.loam.projection import RangeImage, project
 from slamgym.evaluation.frontends.loam.segmentation import segment
 
 MIN_MATCHES = 10  # fewer plane matches than this: roll, pitch, z are not estimated
+LESS_FLAT_VOXEL_M = 0.2  # LeGO-LOAM's voxel grid leaf for the less-flat points, per ring
+WALL_LEVEL = math.sin(math.radians(10.0))  # wall planes: normals within 10 deg of horizontal
 
 # (xyz (N, 3), fraction (N,), T) -> xyz in the end-of-revolution frame
 Deskew = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
@@ -66,7 +73,9 @@ class LidarOdometry(Frontend):
     ``max_match_m``: largest distance to a previous feature; ``edge_spread_m``: largest
     scatter of an edge line's points off its axis (None: any; ``association.match_edges``);
     ``rounds``: plane-then-edge alternations; ``lm_iterations`` per step; ``huber_m``:
-    residual scale of the robust weights; ``degeneracy_threshold``: eigenvalue below which a
+    residual scale of the robust weights; ``wall_planes``: wall points (``n_flat`` per region,
+    off the floor) against the previous walls in the x, y, yaw step (False: LeGO-LOAM's
+    edges only); ``degeneracy_threshold``: eigenvalue below which a
     direction is not updated (``loam.degeneracy``, LeGO-LOAM's 10); ``deskew``:
     constant-motion deskew on (off: every point as measured).
 
@@ -91,6 +100,7 @@ class LidarOdometry(Frontend):
         flat_threshold: float = 0.1,
         max_match_m: float = 1.0,
         edge_spread_m: float | None = 0.03,
+        wall_planes: bool = True,
         rounds: int = 2,
         lm_iterations: int = 5,
         huber_m: float = 0.05,
@@ -110,6 +120,7 @@ class LidarOdometry(Frontend):
             "flat_threshold": float(flat_threshold),
             "max_match_m": float(max_match_m),
             "edge_spread_m": None if edge_spread_m is None else float(edge_spread_m),
+            "wall_planes": bool(wall_planes),
             "rounds": int(rounds),
             "lm_iterations": int(lm_iterations),
             "huber_m": float(huber_m),
@@ -206,6 +217,7 @@ class LidarOdometry(Frontend):
             n_flat=p["n_flat"],
             edge_threshold=p["edge_threshold"],
             flat_threshold=p["flat_threshold"],
+            n_wall=p["n_flat"] if p["wall_planes"] else 0,
         )
         self.last_features = feats
         return feats
@@ -228,10 +240,10 @@ class LidarOdometry(Frontend):
     def _map(self, image, feats, T, deskew) -> tuple[RingCloud, RingCloud]:
         """This scan's edge and surface maps, deskewed with its final motion, for the next scan;
         ``last_outliers`` the same for the outlier cloud (LeGO-LOAM's mapping uses all three)."""
-        maps = []
-        for idx in (feats.less_sharp, feats.less_flat):
-            xyz, frac, rows = self._points(image, idx)
-            maps.append(RingCloud(deskew(xyz, frac, T), rows))
+        xyz, frac, rows = self._points(image, feats.less_sharp)
+        maps = [RingCloud(deskew(xyz, frac, T), rows)]
+        xyz, frac, rows = self._points(image, feats.less_flat)
+        maps.append(RingCloud(*voxel_centroids(deskew(xyz, frac, T), rows, LESS_FLAT_VOXEL_M)))
         xyz, frac, _ = self._points(image, feats.outlier)
         self.last_outliers = deskew(xyz, frac, T)
         return maps[0], maps[1]
@@ -260,23 +272,36 @@ class LidarOdometry(Frontend):
             "huber_m": p["huber_m"],
             "degenerate_eigenvalue": p["degeneracy_threshold"],
         }
+        wp = None
+        if p["wall_planes"]:
+            wall_xyz, wall_frac, _ = self._points(image, feats.wall)
+            wp = deskew(wall_xyz, wall_frac, guess)
         for _ in range(p["rounds"]):
             T = opt.to_matrix(x)
             m = match_planes(planes, _transform(T, fp), p["max_match_m"])
             x = opt.solve_planes(x, fp[m.index], m.normal, m.d, **kw)
-            T = opt.to_matrix(x)
-            e = match_edges(
-                edges, _transform(T, sp), p["max_match_m"], up=up, max_spread=p["edge_spread_m"]
-            )
-            x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)
-        self.last_matches = (len(m.index), len(e.index))
+            x, n_edges = self._edge_step(x, sp, wp, prev, up, kw)
+        self.last_matches = (len(m.index), n_edges)
         if len(m.index) < MIN_MATCHES:
             # no level floor in view (the robot pitching onto a ramp): the constant-velocity
             # guess would keep turning roll and pitch at the last rate, without bound
             x[[opt.ROLL, opt.PITCH, opt.TZ]] = self._level_fallback(guess)
-            T = opt.to_matrix(x)
-            e = match_edges(
-                edges, _transform(T, sp), p["max_match_m"], up=up, max_spread=p["edge_spread_m"]
-            )
-            x = opt.solve_edges(x, sp[e.index], e.point, e.direction, **kw)
+            x, _ = self._edge_step(x, sp, wp, prev, up, kw)
         return opt.to_matrix(x)
+
+    def _edge_step(self, x, sp, wp, prev, up, kw) -> tuple[np.ndarray, int]:
+        """Step 2 (tx, ty, yaw) from the current estimate ``x``: the sharp points ``sp`` against
+        the previous edges and, with ``wall_planes``, the wall points ``wp`` against the
+        previous planar map's walls. Returns the new x and the number of edge matches."""
+        p = self.params
+        edges, planes = prev
+        T = opt.to_matrix(x)
+        e = match_edges(
+            edges, _transform(T, sp), p["max_match_m"], up=up, max_spread=p["edge_spread_m"]
+        )
+        walls = None
+        if wp is not None:
+            w = match_planes(planes, _transform(T, wp), p["max_match_m"], 0.0, WALL_LEVEL)
+            walls = (wp[w.index], w.normal, w.d)
+        x = opt.solve_edges(x, sp[e.index], e.point, e.direction, walls=walls, **kw)
+        return x, len(e.index)

@@ -17,7 +17,8 @@ What it corrects: rotation only, the deskew error and the initial guess of fast 
 cannot: the translation during a revolution (from the constant-velocity model of the scan-to-
 scan estimate, as in ``lidar``; the accelerometer is not integrated), and it does not constrain
 the final estimate: Levenberg-Marquardt refines all six degrees of freedom from the LiDAR
-features as in ``lidar``, so a degenerate scene (few edges) is still degenerate in x, y. Gyro
+features as in ``lidar``, so a degenerate scene (a corridor's walls, few edges) is still
+degenerate in x. Gyro
 bias (the ADIS16470 model: ~8 deg/h) enters the guess and the deskew uncorrected. Its
 measured gain over ``lidar`` is in docs/frontends.md.
 """

@@ -144,7 +144,11 @@ def match_edges(
 
 
 def match_planes(
-    planes: RingCloud, q: np.ndarray, max_dist: float = 1.0, min_level: float = 0.985
+    planes: RingCloud,
+    q: np.ndarray,
+    max_dist: float = 1.0,
+    min_level: float = 0.985,
+    max_level: float = 1.0,
 ) -> PlaneMatches:
     """Plane matches for the query points ``q`` (N, 3), in the previous scan's frame.
 
@@ -156,7 +160,9 @@ def match_planes(
     (default 10 deg, the ground test's slope) off the scan frame's z: the step these feed
     solves roll, pitch and z only, and a tilted plane (a ramp seen from the side, whose level
     lines pass the ground test) would turn an error in x into a false pitch. On Ramp30 that
-    happened at the ramp's foot and the estimate never recovered.
+    happened at the ramp's foot and the estimate never recovered. ``max_level`` (cosine, default
+    1: any) is the other bound: 0.17 keeps walls only (normals within 10 deg of horizontal), for
+    the wall planes of ``lidar(wall_planes=True)``.
     """
     k = 5
     empty = PlaneMatches(np.zeros(0, int), np.zeros((0, 3)), np.zeros(0))
@@ -185,6 +191,7 @@ def match_planes(
     c, evals, evecs = _fit(
         np.concatenate([p1, p2], axis=1)[ok], np.concatenate([w1, w2], axis=1)[ok]
     )
-    flat = (evals[:, 0] < evals[:, 1] / 25.0) & (np.abs(evecs[:, 2, 0]) >= min_level)
+    level = np.abs(evecs[:, 2, 0])
+    flat = (evals[:, 0] < evals[:, 1] / 25.0) & (level >= min_level) & (level <= max_level)
     n = evecs[flat, :, 0]
     return PlaneMatches(idx[ok][flat], n, -np.einsum("ij,ij->i", n, c[flat]))

@@ -13,10 +13,12 @@ the sharp ones included); the floor points of lowest curvature below ``flat_thre
 ``flat`` (up to ``n_flat``). A pick must be the extreme (highest or lowest curvature) of the
 candidates among its 5 ring neighbours on each side, so features do not bunch (LeGO-LOAM gets
 the same spacing with a sequential greedy loop that blocks each pick's neighbours).
-``less_flat`` is, as in LeGO-LOAM, every considered point that is not an edge (floor and walls),
-thinned to one point per ``less_flat_voxel`` cube and ring: the previous scan's planar map and
-the mapping's surface cloud. ``outlier`` holds every ``ground_every``-th column of the returns
-segmentation dropped, on rings from ``outlier_min_ring`` up (LeGO-LOAM's outlier cloud, which
+``less_flat`` is, as in LeGO-LOAM, every considered point that is not an edge (floor and walls);
+LeGO-LOAM thins it per ring with PCL's voxel grid (``voxel_centroids``, after the deskew) into
+the previous scan's planar map and the mapping's surface cloud. With ``n_wall`` > 0 the points
+off the floor of lowest curvature below ``flat_threshold`` become ``wall`` (up to ``n_wall``
+per sub-region, spaced like the flat ones): LOAM's planar points on the walls. ``outlier``
+holds every ``ground_every``-th column of the returns segmentation dropped, on rings from ``outlier_min_ring`` up (LeGO-LOAM's outlier cloud, which
 its mapping adds to the surfaces).
 """
 
@@ -45,10 +47,33 @@ class Features:
     less_flat: tuple[np.ndarray, np.ndarray]
     curvature: np.ndarray
     outlier: tuple[np.ndarray, np.ndarray] = (np.zeros(0, int), np.zeros(0, int))
+    wall: tuple[np.ndarray, np.ndarray] = (np.zeros(0, int), np.zeros(0, int))
 
 
 _NEIGHBOURS = 5  # each side, for curvature and for the spacing of picks
 _MAX_COLUMN_GAP = 10  # columns; a larger gap in the sequence is not a neighbour
+
+
+def voxel_centroids(
+    xyz: np.ndarray, rings: np.ndarray, size: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The centroid of each ring's points in each ``size`` cube (m), and its ring: PCL's
+    VoxelGrid, which LeGO-LOAM runs ring by ring on its less-flat points. Keeping one point per
+    cube instead (the first in firing order) biases the map: which point comes first depends on
+    its range noise, which lies along the beam, so on a wall seen obliquely the kept points sit
+    off the wall on one side ahead of the sensor and on the other behind it, as the spin
+    direction orders them; the planes fitted to them turned the ``lidar`` odometry by
+    ~0.05 deg a scan standing still (docs/lego_loam.md)."""
+    if size <= 0:
+        raise FeatureError(f"voxel size must be > 0 m, got {size}")
+    if len(xyz) == 0:
+        return np.zeros((0, 3)), np.zeros(0, dtype=np.asarray(rings).dtype)
+    cell = np.floor(xyz / size).astype(np.int64) + (1 << 16)  # +-6.5 km at 0.2 m
+    key = (np.asarray(rings).astype(np.int64) << 51) | (cell[:, 0] << 34) | (cell[:, 1] << 17)
+    _, first, inverse = np.unique(key | cell[:, 2], return_index=True, return_inverse=True)
+    count = np.bincount(inverse).astype(np.float64)
+    centre = np.stack([np.bincount(inverse, weights=xyz[:, i]) for i in range(3)], axis=1)
+    return centre / count[:, None], np.asarray(rings)[first]
 
 
 def _rank_in_group(idx: np.ndarray, group: np.ndarray, key: np.ndarray):
@@ -78,8 +103,8 @@ def extract_features(
     ground_every: int = 5,
     occlusion_m: float = 0.3,
     parallel_ratio: float = 0.02,
-    less_flat_voxel: float = 0.2,
     outlier_min_ring: int = 8,
+    n_wall: int = 0,
 ) -> Features:
     """Edge and planar features of one scan (``ground``, ``keep``: (R, C) bool masks)."""
     if ground.shape != image.shape or keep.shape != image.shape:
@@ -129,6 +154,7 @@ def extract_features(
         picked[mid[ok & par]] = True
 
     label = np.zeros(n, dtype=np.int8)  # 2 sharp, 1 less sharp, -1 flat
+    wall = np.zeros(0, dtype=np.int64)
     if n > 2 * k:
         # the region of each point: ``regions`` equal parts of its ring's inner points
         n_inner = np.maximum(ends - starts - 2 * k, 1)[rows]
@@ -151,20 +177,19 @@ def extract_features(
         label[idx[rank < n_sharp]] = 2
         idx, rank = _rank_in_group(np.flatnonzero(is_min), region, c)
         label[idx[rank < n_flat]] = -1
+        if n_wall > 0:  # LOAM's planar points off the floor (walls), picked like the flat ones
+            wall_ok = ~np.isnan(c) & (c < flat_threshold) & ~is_ground
+            lo = np.where(wall_ok, c, np.inf)
+            is_min = wall_ok & (lo <= minimum_filter1d(lo, size, mode="constant", cval=np.inf))
+            idx, rank = _rank_in_group(np.flatnonzero(is_min), region, c)
+            wall = idx[rank < n_wall]
 
     def at(sel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return rows[sel], cols[sel]
 
     curvature = np.full(image.shape, np.nan)
     curvature[rows, cols] = curv
-    # less flat: every non-edge point, one per voxel and ring (the first in firing order)
-    rest = np.flatnonzero(label <= 0)
-    if len(rest) and less_flat_voxel > 0:
-        cell = np.floor(image.xyz[rows[rest], cols[rest]] / less_flat_voxel).astype(np.int64)
-        cell += 1 << 16  # one int64 key per (ring, voxel): +-6.5 km at 0.2 m
-        key = (rows[rest].astype(np.int64) << 51) | (cell[:, 0] << 34) | (cell[:, 1] << 17)
-        _, first = np.unique(key | cell[:, 2], return_index=True)
-        rest = rest[np.sort(first)]
+    rest = np.flatnonzero(label <= 0)  # less flat: every non-edge point, thinned by the user
     dropped = image.valid & ~ground & ~keep
     dropped[:outlier_min_ring] = False
     dropped[:, cols_all % ground_every != 0] = False
@@ -175,4 +200,5 @@ def extract_features(
         less_flat=at(rest),
         curvature=curvature,
         outlier=np.nonzero(dropped),
+        wall=at(np.sort(wall)),
     )

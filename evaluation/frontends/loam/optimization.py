@@ -186,16 +186,28 @@ def solve_edges(
     iterations: int = 5,
     huber_m: float = 0.05,
     degenerate_eigenvalue: float = degeneracy.ODOMETRY_THRESHOLD,
+    walls: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
-    """Step 2: x with tx, ty, yaw refined so R p + t lies on the lines (point, direction)."""
+    """Step 2: x with tx, ty, yaw refined so R p + t lies on the lines (point, direction) and,
+    with ``walls`` = (points, normals, d), the wall points on their planes (LOAM's planar
+    residuals, which hold y and yaw where a corridor's walls are all there is)."""
     p = _check(p, point, direction)
-    if len(p) < 3:
-        return np.array(x, dtype=np.float64)
-    return _lm(
-        x,
-        EDGE_VARS,
-        lambda y: _edge_residuals(y, p, point, direction),
-        iterations,
-        huber_m,
-        degenerate_eigenvalue,
-    )
+    if walls is None or len(walls[0]) == 0:
+        if len(p) < 3:
+            return np.array(x, dtype=np.float64)
+        residuals = lambda y: _edge_residuals(y, p, point, direction)  # noqa: E731
+    else:
+        wp = _check(walls[0], walls[1], walls[2])
+        if len(p) + len(wp) < 3:
+            return np.array(x, dtype=np.float64)
+
+        def residuals(y):
+            r_e, J_e = _edge_residuals(y, p, point, direction)
+            r_w, J_w = _plane_residuals(y, wp, walls[1], walls[2])
+            # one residual row of width 3 per match: a plane's distance padded with zeros
+            r = np.zeros((len(wp), 3))
+            J = np.zeros((len(wp), 3, 6))
+            r[:, :1], J[:, :1] = r_w, J_w
+            return np.concatenate([r_e, r]), np.concatenate([J_e, J])
+
+    return _lm(x, EDGE_VARS, residuals, iterations, huber_m, degenerate_eigenvalue)

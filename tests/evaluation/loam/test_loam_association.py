@@ -62,6 +62,26 @@ def test_planes_are_the_floor(pair):
     assert np.median(np.abs(m.d[level] / m.normal[level, 2])) == pytest.approx(0.8, abs=0.02)
 
 
+def test_wall_planes_are_vertical(room, pair):
+    """match_planes with max_level 0.17 (normals within 10 deg of horizontal): the room's walls
+    and pillars, for ``lidar(wall_planes=True)``; the same points as floor queries find none."""
+    A = room.pose(0.0, 0.0, yaw=0.1)
+    B = A @ room.pose(0.08, 0.01, yaw=np.radians(1.5))
+    (ia, fa), (ib, _) = _features(room, A, 3), _features(room, B, 4)
+    planes = RingCloud(ia.xyz[fa.less_flat], fa.less_flat[0])
+    fb = extract_features(ib, extract_ground(ib), segment(ib, extract_ground(ib)).keep, n_wall=4)
+    T = np.linalg.inv(A @ room.T_BL) @ B @ room.T_BL
+    walls = ib.xyz[fb.wall] @ T[:3, :3].T + T[:3, 3]
+    m = match_planes(planes, walls, 1.0, 0.0, 0.17)
+    assert len(m.index) > 0.25 * len(
+        walls
+    )  # measured: 0.37 (2 cm noise fails the flatness test near)
+    assert np.all(np.abs(m.normal[:, 2]) <= 0.17)
+    dist = np.abs(np.einsum("ij,ij->i", m.normal, walls[m.index]) + m.d)
+    assert np.median(dist) < 0.02  # 2 cm range noise
+    assert len(match_planes(planes, walls).index) < 0.05 * len(walls)
+
+
 def test_nothing_to_match_gives_no_matches_and_bad_shapes_are_named(pair):
     edges, planes, sharp, _ = pair
     assert len(match_edges(edges, sharp + [0.0, 0.0, 50.0]).index) == 0  # all too far

@@ -4,7 +4,11 @@ spread over the rings' sub-regions."""
 import numpy as np
 import pytest
 
-from slamgym.evaluation.frontends.loam.features import FeatureError, extract_features
+from slamgym.evaluation.frontends.loam.features import (
+    FeatureError,
+    extract_features,
+    voxel_centroids,
+)
 from slamgym.evaluation.frontends.loam.ground import extract_ground
 from slamgym.evaluation.frontends.loam.projection import project
 from slamgym.evaluation.frontends.loam.segmentation import segment
@@ -40,14 +44,37 @@ def test_sharp_points_lie_on_vertical_edges(room, scene):
     assert len(feats.less_sharp[0]) > len(feats.sharp[0])
 
 
-def test_less_flat_is_every_non_edge_point_one_per_voxel_and_ring(room, scene):
+def test_less_flat_is_every_non_edge_point(room, scene):
     im, ground, feats, world = scene
     rows, cols = feats.less_flat
     assert ground[feats.less_flat].any() and (~ground[feats.less_flat]).any()  # floor and walls
     edge = set(zip(*feats.less_sharp))
     assert not edge & set(zip(rows.tolist(), cols.tolist()))
     cells = np.c_[rows, np.floor(im.xyz[rows, cols] / 0.2).astype(int)]
-    assert len(np.unique(cells, axis=0)) == len(rows)  # one per 0.2 m voxel and ring
+    assert len(np.unique(cells, axis=0)) < 0.5 * len(
+        rows
+    )  # measured 0.34: not thinned here (voxel_centroids)
+
+
+def test_voxel_centroids_are_the_mean_of_each_ring_and_cube():
+    xyz = np.array([[0.01, 0.01, 0.01], [0.09, 0.05, 0.03], [0.15, 0.0, 0.0], [0.05, 0.05, 0.05]])
+    rings = np.array([3, 3, 3, 4])  # the last shares the first cube, on another ring
+    c, r = voxel_centroids(xyz, rings, 0.1)
+    got = {(int(ri), tuple(np.round(ci, 6))): 1 for ci, ri in zip(c, r)}
+    assert got == {(3, (0.05, 0.03, 0.02)): 1, (3, (0.15, 0.0, 0.0)): 1, (4, (0.05, 0.05, 0.05)): 1}
+    assert voxel_centroids(np.zeros((0, 3)), np.zeros(0, int), 0.2)[0].shape == (0, 3)
+    with pytest.raises(FeatureError, match="voxel size"):
+        voxel_centroids(xyz, rings, 0.0)
+
+
+def test_wall_points_are_flat_points_off_the_floor(room, scene):
+    im, ground, _, world = scene
+    feats = extract_features(im, ground, segment(im, ground).keep, n_wall=4)
+    rows, cols = feats.wall
+    assert len(rows) > 100  # measured: 269 of at most 16 rings x 6 regions x 4
+    assert len(rows) <= 16 * 6 * 4 and not ground[feats.wall].any()
+    assert np.all(feats.curvature[feats.wall] < 0.1)
+    assert len(extract_features(im, ground, segment(im, ground).keep).wall[0]) == 0  # off
 
 
 def test_outliers_are_dropped_returns_of_the_upper_rings(room, scene):

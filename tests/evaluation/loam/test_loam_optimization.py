@@ -54,6 +54,26 @@ def test_edges_fix_x_y_yaw_only():
     assert np.all(x[[opt.ROLL, opt.PITCH, opt.TZ]] == start[[opt.ROLL, opt.PITCH, opt.TZ]])
 
 
+def test_corridor_walls_fix_y_and_yaw_and_leave_x_alone():
+    """Two parallel walls (a corridor along x, no edges): their planes give y and yaw; x, the
+    corridor's free direction, is degenerate, so it keeps its start value exactly."""
+    rng = np.random.default_rng(3)
+    T = opt.to_matrix(TRUE)
+    side = np.where(rng.random(300) < 0.5, 1.7, -1.7)
+    q = np.c_[rng.uniform(-10, 10, 300), side, rng.uniform(-0.5, 2.0, 300)]
+    normal = np.c_[np.zeros(300), np.sign(side), np.zeros(300)]
+    p = (q - T[:3, 3]) @ T[:3, :3]
+    start = TRUE.copy()
+    start[[opt.TX, opt.TY, opt.YAW]] = [0.02, 0.03, 0.0]
+    none = np.zeros((0, 3))
+    x = opt.solve_edges(
+        start, none, none, none, iterations=10, walls=(p, normal, -1.7 * np.ones(300))
+    )
+    assert x[opt.TX] == start[opt.TX]  # not updated: the projection keeps the guess
+    assert abs(x[opt.TY] - TRUE[opt.TY]) < 1e-6 and abs(x[opt.YAW] - TRUE[opt.YAW]) < 1e-6
+    assert np.all(x[[opt.ROLL, opt.PITCH, opt.TZ]] == start[[opt.ROLL, opt.PITCH, opt.TZ]])
+
+
 def test_outliers_are_down_weighted():
     rng = np.random.default_rng(2)
     p, a, u = _lines(rng)
