@@ -18,8 +18,8 @@ LeGO-LOAM thins it per ring with PCL's voxel grid (``voxel_centroids``, after th
 the previous scan's planar map and the mapping's surface cloud. With ``n_wall`` > 0 the points
 off the floor of lowest curvature below ``flat_threshold`` become ``wall`` (up to ``n_wall``
 per sub-region, spaced like the flat ones): LOAM's planar points on the walls. ``outlier``
-holds every ``ground_every``-th column of the returns segmentation dropped, on rings from ``outlier_min_ring`` up (LeGO-LOAM's outlier cloud, which
-its mapping adds to the surfaces).
+holds every ``ground_every``-th column of the returns segmentation dropped, on rings from
+``outlier_min_ring`` up (LeGO-LOAM's outlier cloud, which its mapping adds to the surfaces).
 """
 
 from __future__ import annotations
