@@ -1,0 +1,118 @@
+"""Record one route drive (LiDAR, IMU, truth) once, then replay it through front-ends.
+
+A change to an odometry front-end can be compared on the very same scans without simulating
+again: the first run records ``--scenario`` for ``--laps`` (the bench's conditions: realistic
+profile, seeded variation, ``--seed``) to ``--cache``, later runs load it. For each
+``--frontends`` entry (``name`` or ``name:{json options}``) it prints one JSON line: ATE,
+RTE and RRE at Δ = 10 m and the RTE at 1 m (evo's definitions, ``slamgym.evaluation.metrics``),
+the forward distance from step 30 to 150 against the truth (``straight_pct``, the first
+straight of Static), the median CPU ms per update, and the mean per-scan yaw error (mdeg).
+
+    .venv/bin/python benchmarks/odometry_replay.py --scenario SymmetricCorridor --laps 2 \\
+        --cache /tmp/corridor.pkl --frontends 'lidar,lidar:{"wall_planes": false}'
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import pickle
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import slamgym  # noqa: F401  (registers the envs)
+from slamgym.agents.episode import make_route_env, run_route_episode
+from slamgym.evaluation.frontends import FrontendSpec, make_frontend
+from slamgym.evaluation.metrics import evaluate
+from slamgym.trajectory import Trajectory
+
+
+def record(scenario: str, laps: float, seed: int):
+    """(spec without its point conversion, [(obs, time, world <- base_link), ...])."""
+    seq = []
+
+    def keep(obs, info):
+        obs = {"lidar": obs["lidar"].copy(), "imu": np.asarray(obs["imu"]).copy()}
+        seq.append((obs, float(info["time"]), np.asarray(info["ground_truth"]["pose"]).copy()))
+
+    env = make_route_env(scenario, laps)
+    spec = FrontendSpec.from_env(env)
+    run_route_episode(env, seed=seed, on_reset=keep, on_step=keep)
+    env.close()
+    return replace(spec, lidar_points=None), seq
+
+
+def parse_frontends(text: str) -> list[tuple[str, dict]]:
+    out, depth, start = [], 0, 0
+    for i, ch in enumerate(text + ","):
+        depth += {"{": 1, "}": -1}.get(ch, 0)
+        if ch == "," and depth == 0:
+            item = text[start:i].strip()
+            name, _, opts = item.partition(":")
+            out.append((name, json.loads(opts) if opts else {}))
+            start = i + 1
+    return out
+
+
+def replay(spec, seq, name: str, options: dict) -> dict:
+    fe = make_frontend(name, **options)
+    fe.reset(spec)
+    est, cpu = [], []
+    for obs, t, _ in seq:
+        c0 = time.process_time()
+        est.append(np.array(fe.update(obs, t)))
+        cpu.append(time.process_time() - c0)
+    stamps = [t for _, t, _ in seq]
+    gts = [G for _, _, G in seq]
+    gt, es = Trajectory(stamps, gts), Trajectory(stamps, est)
+    r10, r1 = evaluate(gt, es, 10.0), evaluate(gt, es, 1.0)
+
+    def yaw(M):
+        return math.atan2(M[1, 0], M[0, 0])
+
+    steps = [(np.linalg.inv(a) @ b, np.linalg.inv(g) @ h) for a, b, g, h in
+             zip(est[:-1], est[1:], gts[:-1], gts[1:])]  # fmt: skip
+    yaw_err = [math.degrees(yaw(e) - yaw(g)) for e, g in steps]
+    row = {"frontend": name, "options": options, "ate_m": round(r10.ate_m, 4),
+           "rte10_pct": round(r10.rte_pct, 3), "rre10_deg_m": round(r10.rre_deg_per_m, 4),
+           "rte1_pct": round(r1.rte_pct, 3), "distance_m": round(r10.distance_m, 1),
+           "cpu_ms_median": round(1000 * float(np.median(cpu[2:])), 1),
+           "yaw_err_mdeg_per_scan": round(1000 * float(np.mean(yaw_err)), 2)}  # fmt: skip
+    if len(seq) > 150:
+        e = (np.linalg.inv(est[30]) @ est[150])[0, 3]
+        g = (np.linalg.inv(gts[30]) @ gts[150])[0, 3]
+        row["straight_pct"] = round(100 * (e / g - 1), 3)
+    return row
+
+
+def main(argv=None) -> list[dict]:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--scenario", default="Static")
+    ap.add_argument("--laps", type=float, default=2.0)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--cache", required=True, help="pickle of the drive (recorded if absent)")
+    ap.add_argument("--frontends", default="lidar", help="name or name:{json}, comma-separated")
+    args = ap.parse_args(argv)
+    path = Path(args.cache)
+    if path.exists():
+        spec, seq = pickle.loads(path.read_bytes())
+    else:
+        spec, seq = record(args.scenario, args.laps, args.seed)
+        path.write_bytes(pickle.dumps((spec, seq), protocol=5))
+    env = gym.make("slamgym/Static-v0")  # the env's point conversion (not pickled)
+    spec = replace(spec, lidar_points=FrontendSpec.from_env(env).lidar_points)
+    env.close()
+    rows = []
+    for name, options in parse_frontends(args.frontends):
+        rows.append(replay(spec, seq, name, options))
+        print(json.dumps(rows[-1]), flush=True)
+    return rows
+
+
+if __name__ == "__main__":
+    main()
