@@ -11,7 +11,6 @@ import pytest
 
 from slamgym.agents import RouteFollower
 from slamgym.evaluation.frontends import FRONTENDS, FrontendSpec, make_frontend
-from slamgym.realism import Realism
 
 # the synthetic room of the stage tests, under its own module name
 _spec = importlib.util.spec_from_file_location(
@@ -148,20 +147,19 @@ def test_static_15s_close_but_not_exact(static_run, name):
     error = np.linalg.norm(est[:3, 3] - truth[:3, 3])
     heading = _rot_deg(np.linalg.inv(truth[:3, :3]) @ est[:3, :3])
     print(f"\n{name}: {error:.3f} m over {distance:.1f} m, rotation error {heading:.2f} deg")
-    # measured: 0.055 m over 11.6 m (both; 0.15 m before the edge lines' spread test, when
-    # forward motion was ~1 % short), rotation error (all axes) 0.24 deg; realistic profile
+    # measured: 0.064 / 0.049 m over 11.6 m (0.15 m before the edge lines' spread test, when
+    # forward motion was ~1 % short), rotation error (all axes) 0.54 / 0.47 deg; realistic
     assert 0.005 < error < 0.03 * distance
     assert heading < 1.0
 
 
 def test_static_straight_forward_distance():
     """The forward distance ``lidar`` reports on the first straight, from step 30 (at speed) to
-    150, against the truth: the ring-crossing bias is gone (docs/lego_loam.md). On a level floor
-    (the realistic profile without its uneven floor), where the bias was diagnosed: on the uneven
-    floor the same straight comes out 0.69 % short (seeded) or 0.30 % (fixed run); over four
-    seeds -0.48 % against -0.24 % level, the level floor itself scattering by +-0.3 %, and the
-    cause (in the edge step, not the ground plane's) is not found (docs/lego_loam.md)."""
-    env = gym.make("slamgym/Static-v0", profile=Realism.realistic().without("floor"))
+    150, against the truth, on the default (realistic) profile: the ring-crossing bias and the
+    planar map's first-point bias are gone (docs/lego_loam.md). Before the planar map's
+    centroids and the wall planes this straight came out 0.69 % short; now -0.00 % here, and
+    +0.10, +0.09, +0.24, +0.42 % on the bench's drives of seeds 0-3 (odometry_replay.py)."""
+    env = gym.make("slamgym/Static-v0")
     obs, info = env.reset(seed=0)
     fe = make_frontend("lidar")
     fe.reset(FrontendSpec.from_env(env))
@@ -183,7 +181,7 @@ def test_static_straight_forward_distance():
     true = (np.linalg.inv(t0) @ t1)[0, 3]
     print(f"\nlidar forward {est:.3f} m of {true:.3f} m ({100 * (est / true - 1):+.2f} %)")
     assert true > 9.0
-    assert abs(est / true - 1.0) < 0.005  # measured -0.16 % (before the fix: ~-1 %)
+    assert abs(est / true - 1.0) < 0.003  # measured, see the docstring
 
 
 @pytest.mark.parametrize(("name", "expected_deg"), [("lidar", 1.0), ("lidar-inertial", 2.0)])
