@@ -33,11 +33,12 @@ from slamgym.trajectory import Trajectory
 
 
 def record(scenario: str, laps: float, seed: int):
-    """(spec without its point conversion, [(obs, time, world <- base_link), ...])."""
+    """(spec without its point conversion, [(obs, time, world <- base_link), ...]); the
+    observations without the camera image."""
     seq = []
 
     def keep(obs, info):
-        obs = {"lidar": obs["lidar"].copy(), "imu": np.asarray(obs["imu"]).copy()}
+        obs = {k: np.array(v, copy=True) for k, v in obs.items() if k != "camera"}
         seq.append((obs, float(info["time"]), np.asarray(info["ground_truth"]["pose"]).copy()))
 
     env = make_route_env(scenario, laps)
