@@ -1,12 +1,16 @@
-"""Per-scan time of the LiDAR odometry front-ends, beside KISS-ICP, on the same recorded scans.
+"""Per-scan time of front-ends (LiDAR odometries, KISS-ICP, vineslam) on the same recorded scans.
 
 Records ``--steps`` observations of ``slamgym/<scenario>-v0`` driven by the RouteFollower
 (env time is not measured), then feeds the same sequence to each front-end in turn and times
 every ``update`` with ``time.perf_counter`` (wall) and ``time.process_time`` (this process's
 CPU time: on a shared machine the wall time also counts other processes' turns). The first
-two updates (reset observation, first scan) are left out. Run pinned to one core:
+two updates (reset observation, first scan) are left out. Any registered front-end can be
+timed; ``vineslam`` (its ``lidar`` prior's update included) and ``vineslam-wheel`` too. Run
+pinned to one core:
 
     taskset -c 1 .venv/bin/python benchmarks/bench_lidar_odometry.py --steps 300
+    taskset -c 0 .venv/bin/python benchmarks/bench_lidar_odometry.py --steps 300 \
+        --frontends vineslam,vineslam-wheel
 
 Prints a table (median and 95th percentile ms per scan) and, with ``--json PATH``, writes it.
 """
@@ -60,9 +64,13 @@ def time_frontend(name: str, spec, seq) -> dict:
 
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--scenario", default="Static")
+    ap.add_argument("--scenario", default="Static", help="slamgym scenario (Static, ...)")
     ap.add_argument("--steps", type=int, default=300, help="scans recorded (0.1 s each)")
-    ap.add_argument("--frontends", default="lidar,lidar-inertial,kiss-icp")
+    ap.add_argument(
+        "--frontends",
+        default="lidar,lidar-inertial,kiss-icp",
+        help="comma-separated registered front-ends (e.g. vineslam,vineslam-wheel)",
+    )
     ap.add_argument("--json", default=None, help="write the table here")
     args = ap.parse_args(argv)
     if args.steps < 3:

@@ -288,7 +288,8 @@ class VineSlam(Frontend):
         Rb, tb = self._T_bl[:3, :3], self._T_bl[:3, 3]
         corners, planars = corners @ Rb.T + tb, planars @ Rb.T + tb
         t0 = self._tick("features", t0)
-        close = np.linalg.norm(points, axis=1) < self.plane_range
+        x, y, z = points[:, 0], points[:, 1], points[:, 2]  # the norm by columns: 3x faster
+        close = np.sqrt(x * x + y * y + z * z) < self.plane_range
         near, near_rings = points[close] @ Rb.T + tb, rings[close]
         keep = voxel_first(near, self.plane_voxel)
         planes = fit_semiplanes(near[keep], self.rng, rings=near_rings[keep])

@@ -7,4 +7,5 @@
 * :mod:`.semiplanes`: RANSAC planes with convex-hull boundaries, their map and merging.
 * :mod:`.likelihood`: per-particle log-likelihood of a scan's features and semiplanes.
 * :mod:`.resampling`: effective sample size and low-variance (systematic) resampling.
+* :mod:`.arrays`: numpy idioms for the hot paths, bit-equal to the plain ones but faster.
 """

@@ -20,6 +20,7 @@ from slamgym.evaluation.frontends.loam.features import extract_features as loam_
 from slamgym.evaluation.frontends.loam.ground import extract_ground
 from slamgym.evaluation.frontends.loam.projection import project
 from slamgym.evaluation.frontends.loam.segmentation import segment
+from slamgym.evaluation.frontends.vineslam_pf.arrays import column_max, column_min, floor_int
 
 
 class FeatureError(ValueError):
@@ -50,15 +51,25 @@ class FeatureConfig:
 
 
 def voxel_first(points: np.ndarray, voxel: float) -> np.ndarray:
-    """Index of the first point in each occupied voxel of edge ``voxel`` (m), any order."""
-    if len(points) == 0:
+    """Index of the first point in each occupied voxel of edge ``voxel`` (m), ordered by the
+    voxels' keys (what ``np.unique(key, return_index=True)`` gives)."""
+    m = len(points)
+    if m == 0:
         return np.zeros(0, np.int64)
-    k = np.floor(points / voxel).astype(np.int64)
-    k -= k.min(0)
-    span = k.max(0) + 1
+    k = floor_int(points / voxel)
+    k -= column_min(k)
+    span = column_max(k) + 1
     key = (k[:, 0] * span[1] + k[:, 1]) * span[2] + k[:, 2]
-    _, first = np.unique(key, return_index=True)
-    return first
+    # one sort of (key, index) pairs packed in an int64 (the stable argsort np.unique does for
+    # the first index is twice as slow); the first of each key's run is its first point
+    if int(span[0]) * int(span[1]) * int(span[2]) < np.iinfo(np.int64).max // m:
+        packed = np.sort(key * m + np.arange(m))
+        keys = packed // m
+        first = np.empty(len(packed), bool)
+        first[0] = True
+        np.not_equal(keys[1:], keys[:-1], out=first[1:])
+        return packed[first] % m
+    return np.unique(key, return_index=True)[1]
 
 
 def extract_features(

@@ -19,7 +19,7 @@ hall they are the floor, the walls, the ceiling, ramps and the sides of large ma
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
@@ -29,12 +29,21 @@ class SemiplaneError(ValueError):
     """Invalid semiplane data or parameters."""
 
 
+def _cross(a: tuple, b: tuple) -> tuple:
+    """Cross product of two 3-tuples of floats, numpy's formula (np.cross on one pair of
+    vectors costs ~20 us of argument handling, called thousands of times per scan)."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
 def plane_basis(normal: np.ndarray) -> np.ndarray:
     """(2,3) two orthonormal in-plane axes for the unit ``normal``."""
-    a = np.array([1.0, 0.0, 0.0]) if abs(normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    u = np.cross(normal, a)
-    u /= np.linalg.norm(u)
-    return np.stack([u, np.cross(normal, u)])
+    n = tuple(np.asarray(normal, dtype=float).tolist())
+    a = (1.0, 0.0, 0.0) if abs(n[0]) < 0.9 else (0.0, 1.0, 0.0)
+    u = _cross(n, a)
+    # the sequential sum of squares: what np.linalg.norm's dot gives for 3 values
+    length = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+    u = (u[0] / length, u[1] / length, u[2] / length)
+    return np.array([u, _cross(n, u)])
 
 
 @dataclass
@@ -47,6 +56,14 @@ class Semiplane:
     centroid: np.ndarray
     hull: np.ndarray
     n_points: int
+    _basis: np.ndarray | None = field(default=None, init=False, repr=False, compare=False)
+
+    @property
+    def basis(self) -> np.ndarray:
+        """(2,3) :func:`plane_basis` of the normal (computed once)."""
+        if self._basis is None:
+            self._basis = plane_basis(self.normal)
+        return self._basis
 
     def transformed(self, R: np.ndarray, t: np.ndarray) -> Semiplane:
         """The same semiplane seen from another frame: x' = R x + t."""
@@ -57,18 +74,27 @@ class Semiplane:
     @property
     def area(self) -> float:
         """Hull area (m^2)."""
-        xy = (self.hull - self.centroid) @ plane_basis(self.normal).T
+        xy = (self.hull - self.centroid) @ self.basis.T
         x, y = xy[:, 0], xy[:, 1]
         return 0.5 * abs(float(x @ np.roll(y, -1) - y @ np.roll(x, -1)))
 
 
-def _hull_in_plane(points: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray | None:
-    """Ordered hull vertices (H,3) of ``points`` projected onto the plane; None if flat."""
-    B = plane_basis(normal)
+#: the 64 directions whose support points stand for a hull's vertices
+_ANGLES = np.linspace(0.0, 2.0 * np.pi, 64, endpoint=False)
+_DIRECTIONS = np.stack([np.cos(_ANGLES), np.sin(_ANGLES)], axis=1)  # (64,2)
+
+
+def _hull_in_plane(
+    points: np.ndarray, normal: np.ndarray, offset: float, basis: np.ndarray | None = None
+) -> np.ndarray | None:
+    """Ordered hull vertices (H,3) of ``points`` projected onto the plane; None if flat.
+    ``basis``: the normal's :func:`plane_basis`, if known."""
+    B = plane_basis(normal) if basis is None else basis
     xy = points @ B.T
     if len(xy) > 64:  # the support points along 64 directions hold the hull's vertices
-        a = np.linspace(0.0, 2.0 * np.pi, 64, endpoint=False)
-        xy = xy[np.unique(np.argmax(xy @ np.stack([np.cos(a), np.sin(a)]), axis=0))]
+        # (64,M) with the argmax along its rows: numpy's argmax over the first axis of the
+        # (M,64) product copies it transposed (same products, same order, same values)
+        xy = xy[np.unique(np.argmax(_DIRECTIONS @ xy.T, axis=1))]
     try:
         hull = ConvexHull(xy)
     except (QhullError, ValueError):
@@ -127,25 +153,34 @@ def fit_semiplanes(
         n = n[good] / norm[good, None]
         d = np.einsum("ij,ij->i", n, tri[good, 0])
         sub = rest if len(rest) <= score_points else rest[rng.integers(0, len(rest), score_points)]
-        counts = (np.abs(sub @ n.T - d) < threshold).sum(0)
+        # (hypotheses, points): the counts are row sums (same products as sub @ n.T)
+        dist = n @ sub.T
+        dist -= d[:, None]
+        counts = (np.abs(dist, out=dist) < threshold).sum(1)
         best = int(np.argmax(counts))
         if counts[best] * len(rest) < min_inliers * len(sub):
             break
         inl = np.abs(rest @ n[best] - d[best]) < threshold
         normal, offset = _refine(rest[inl])
         inl = np.abs(rest @ normal - offset) < threshold
-        if inl.sum() < min_inliers:
+        n_inl = int(np.count_nonzero(inl))
+        if n_inl < min_inliers:
             break
-        normal, offset = _refine(rest[inl])
+        inliers = rest[inl]
+        normal, offset = _refine(inliers)
         surface = True
         if rest_rings is not None:
-            share = np.bincount(rest_rings[inl]) / inl.sum()
+            share = np.bincount(rest_rings[inl]) / n_inl
             surface = int((share >= 0.05).sum()) >= min_rings
-        hull = _hull_in_plane(rest[inl], normal, offset) if surface else None
-        if hull is not None:
-            c = rest[inl].mean(0)
-            c = c - (normal @ c - offset) * normal
-            out.append(Semiplane(normal, offset, c, hull, int(inl.sum())))
+        if surface:
+            basis = plane_basis(normal)
+            hull = _hull_in_plane(inliers, normal, offset, basis)
+            if hull is not None:
+                c = inliers.mean(0)
+                c = c - (normal @ c - offset) * normal
+                plane = Semiplane(normal, offset, c, hull, n_inl)
+                plane._basis = basis
+                out.append(plane)
         rest = rest[~inl]
         if rest_rings is not None:
             rest_rings = rest_rings[~inl]
@@ -155,16 +190,17 @@ def fit_semiplanes(
 def hulls_overlap(a: Semiplane, b: Semiplane, margin: float = 0.0) -> bool:
     """Whether the hulls of ``a`` and ``b``, projected into ``a``'s plane, come within
     ``margin`` (m) of each other (separating-axis test of two convex polygons)."""
-    B = plane_basis(a.normal)
+    B = a.basis
     pa, pb = a.hull @ B.T, b.hull @ B.T
     for poly in (pa, pb):
-        edges = np.roll(poly, -1, axis=0) - poly
-        axes = np.c_[edges[:, 1], -edges[:, 0]]
-        length = np.linalg.norm(axes, axis=1)
-        axes = axes[length > 1e-12] / length[length > 1e-12, None]
+        edges = np.concatenate([poly[1:], poly[:1]]) - poly  # each vertex to the next
+        axes = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
+        length = np.sqrt((axes * axes).sum(1))
+        good = length > 1e-12
+        axes = axes[good] / length[good, None]
         sa, sb = pa @ axes.T, pb @ axes.T
         gap = np.maximum(sb.min(0) - sa.max(0), sa.min(0) - sb.max(0))
-        if np.any(gap > margin):
+        if (gap > margin).any():
             return False
     return True
 
@@ -194,10 +230,13 @@ def merge(a: Semiplane, b: Semiplane) -> Semiplane:
     d = float(n @ c)
     verts = np.concatenate([a.hull, b.hull])
     verts = verts - np.outer(verts @ n - d, n)
-    hull = _hull_in_plane(verts, n, d)
+    basis = plane_basis(n)
+    hull = _hull_in_plane(verts, n, d, basis)
     if hull is None:
         hull = verts
-    return Semiplane(n, d, c, hull, wa + wb)
+    out = Semiplane(n, d, c, hull, wa + wb)
+    out._basis = basis
+    return out
 
 
 @dataclass(frozen=True)
@@ -211,23 +250,42 @@ class MatchConfig:
 
 
 class SemiplaneMap:
-    """The mapped semiplanes (map frame)."""
+    """The mapped semiplanes (map frame); change :attr:`planes` through :meth:`add`."""
 
     def __init__(self, match: MatchConfig = MatchConfig()) -> None:
         self.match = match
         self.planes: list[Semiplane] = []
+        self._stack: tuple | None = None  # (planes list, normals, centroids, offsets)
 
     def __len__(self) -> int:
         return len(self.planes)
 
+    def _stacked(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The mapped planes' normals (P,3), centroids (P,3) and offsets (P,), kept until
+        :attr:`planes` changes."""
+        st = self._stack
+        if st is None or st[0] is not self.planes or len(st[3]) != len(self.planes):
+            st = self._stack = (
+                self.planes,
+                np.array([p.normal for p in self.planes], dtype=float).reshape(-1, 3),
+                np.array([p.centroid for p in self.planes], dtype=float).reshape(-1, 3),
+                np.array([p.offset for p in self.planes], dtype=float),
+            )
+        return st[1], st[2], st[3]
+
     def find(self, s: Semiplane) -> list[int]:
-        """Indices of the mapped semiplanes that are the same plane as ``s``."""
+        """Indices of the mapped semiplanes that are the same plane as ``s``
+        (:func:`same_plane`: the normal and distance tests for all of them at once, each a
+        sum of the same three products as a dot product, then the hulls' test)."""
+        if not self.planes:
+            return []
         m = self.match
-        return [
-            i
-            for i, p in enumerate(self.planes)
-            if same_plane(p, s, m.max_angle, m.max_distance, m.margin)
-        ]
+        normals, centroids, offsets = self._stacked()
+        n, c = np.asarray(s.normal, dtype=float), np.asarray(s.centroid, dtype=float)
+        close = np.abs((normals * n).sum(1)) >= math.cos(m.max_angle)
+        close &= np.abs((normals * c).sum(1) - offsets) <= m.max_distance
+        close &= np.abs((centroids * n).sum(1) - s.offset) <= m.max_distance
+        return [int(i) for i in np.flatnonzero(close) if hulls_overlap(self.planes[i], s, m.margin)]
 
     def add(self, s: Semiplane) -> int:
         """Merge ``s`` (map frame) into all matching semiplanes (which become one), or

@@ -26,6 +26,8 @@ import math
 
 import numpy as np
 
+from slamgym.evaluation.frontends.vineslam_pf.arrays import column_max, column_min, floor_int
+
 
 class VoxelMapError(ValueError):
     """Invalid grid parameters or points."""
@@ -104,8 +106,8 @@ class FeatureVoxelMap:
             raise VoxelMapError(f"points must be finite (M,3), got shape {points.shape}")
         if len(points) == 0:
             return 0
-        self._grow(points.min(0), points.max(0))
-        vox = np.floor((points - self.origin) / self.voxel).astype(np.int64)
+        self._grow(column_min(points), column_max(points))
+        vox = floor_int((points - self.origin) / self.voxel)
         flat = np.ravel_multi_index(vox.T, self.index.shape)
         keys, inverse = np.unique(flat, return_inverse=True)
         slots = self.index.reshape(-1)[keys].astype(np.int64)
@@ -114,12 +116,12 @@ class FeatureVoxelMap:
         if n_new:
             slots[new] = len(self.count) + np.arange(n_new)
             self.index.reshape(-1)[keys[new]] = slots[new]
-            self.count = np.r_[self.count, np.zeros(n_new)]
-            self.sum = np.r_[self.sum, np.zeros((n_new, 3))]
-            self.outer = np.r_[self.outer, np.zeros((n_new, 6))]
-            self.mean = np.r_[self.mean, np.zeros((n_new, 3), np.float32)]
-            self.axis = np.r_[self.axis, np.zeros((n_new, 3), np.float32)]
-            self.fitted = np.r_[self.fitted, np.zeros(n_new, bool)]
+            self.count = np.concatenate([self.count, np.zeros(n_new)])
+            self.sum = np.concatenate([self.sum, np.zeros((n_new, 3))])
+            self.outer = np.concatenate([self.outer, np.zeros((n_new, 6))])
+            self.mean = np.concatenate([self.mean, np.zeros((n_new, 3), np.float32)])
+            self.axis = np.concatenate([self.axis, np.zeros((n_new, 3), np.float32)])
+            self.fitted = np.concatenate([self.fitted, np.zeros(n_new, bool)])
         k = len(keys)
         x, y, z = points.T
         self.count[slots] += np.bincount(inverse, minlength=k)
@@ -160,21 +162,28 @@ class FeatureVoxelMap:
         out = np.full(len(q), self.truncation, np.float32)
         if len(self.count) == 0:
             return out.reshape(lead)
-        vox = np.floor((q - self.origin) / self.voxel).astype(np.int64)
-        shape = np.array(self.index.shape)
-        inside = np.all((vox >= 0) & (vox < shape), axis=1)
-        flat = np.where(inside, vox @ np.array([shape[1] * shape[2], shape[2], 1]), 0)
-        slot = np.where(inside, self.index.reshape(-1)[flat], -1)
+        # the voxel's index axis by axis (1-D arrays: the (K,3) reductions cost more than the
+        # arithmetic); as unsigned, a negative index is past the grid's end too
+        shape = self.index.shape
+        inside = np.ones(len(q), bool)
+        flat = np.zeros(len(q), np.int64)
+        for j in range(3):
+            k = floor_int((q[:, j] - self.origin[j]) / self.voxel)
+            inside &= k.view(np.uint64) < shape[j]
+            flat *= shape[j]
+            flat += k
+        inside = np.flatnonzero(inside)
+        slot = self.index.reshape(-1)[flat[inside]]
         hit = slot >= 0
-        s = slot[hit]
-        d = (q[hit] - self.mean[s]).astype(np.float32)
-        a = self.axis[s]
+        rows, s = inside[hit], slot[hit]
+        d = (q[rows] - np.take(self.mean, s, axis=0)).astype(np.float32)
+        a = np.take(self.axis, s, axis=0)
         along = np.einsum("ij,ij->i", d, a)
-        dist2 = np.einsum("ij,ij->i", d, d)
         if self.kind == "plane":
             r2 = along * along
         else:
+            dist2 = np.einsum("ij,ij->i", d, d)
             r2 = np.maximum(dist2 - along * along, 0.0)
         r = np.where(self.fitted[s], np.sqrt(r2), self.unfitted)
-        out[hit] = np.minimum(r, self.truncation)
+        out[rows] = np.minimum(r, self.truncation)
         return out.reshape(lead)

@@ -10,6 +10,7 @@ from slamgym.evaluation.frontends.vineslam_pf.semiplanes import (
     SemiplaneMap,
     fit_semiplanes,
     hulls_overlap,
+    same_plane,
 )
 
 
@@ -70,3 +71,25 @@ def test_planes_from_fewer_than_three_rings_are_dropped():
     assert fit_semiplanes(floor, rng, max_planes=1, rings=two) == []
     with pytest.raises(SemiplaneError, match="rings"):
         fit_semiplanes(floor, rng, rings=two[:10])
+
+
+def test_find_matches_the_pairwise_test():
+    """SemiplaneMap.find (all normals and distances at once) picks what same_plane picks."""
+    rng = np.random.default_rng(3)
+    m = SemiplaneMap()
+    for k in range(12):  # floors at several heights and tilts, some overlapping
+        z = 0.1 * (k % 4)
+        p = _patch(rng, 2.0 * k, 2.0 * k + 3.0, 0.0, 2.0, z=z)
+        p[:, 2] += 0.02 * (k % 3) * p[:, 0]
+        m.planes.extend(fit_semiplanes(p, rng, max_planes=1))
+    cfg = m.match
+    hits = 0
+    for q in m.planes[::2]:
+        expected = [
+            i
+            for i, p in enumerate(m.planes)
+            if same_plane(p, q, cfg.max_angle, cfg.max_distance, cfg.margin)
+        ]
+        assert m.find(q) == expected
+        hits += len(expected)
+    assert hits > len(m.planes[::2])  # some besides itself
