@@ -135,7 +135,8 @@ class LidarOdometry(Frontend):
         self._motion = np.eye(4)  # last S(k-1) <- S(k)
         self.last_features: Features | None = None
         self.last_matches = (0, 0)  # (plane, edge) matches of the last registration
-        self.last_outliers = np.zeros((0, 3))
+        self._outliers: np.ndarray | None = np.zeros((0, 3))
+        self._outlier_input = None
         self.scans = 0  # scans processed since reset
 
     def update(self, obs: dict[str, Any], time: float) -> np.ndarray:
@@ -190,6 +191,15 @@ class LidarOdometry(Frontend):
         edges, surfaces = self._prev
         return edges.points, surfaces.points, self.last_outliers
 
+    @property
+    def last_outliers(self) -> np.ndarray:
+        """The last scan's outlier points (N, 3), deskewed to its end (computed on first use:
+        only LeGO-LOAM's mapping reads them)."""
+        if self._outliers is None:
+            xyz, frac, deskew, T = self._outlier_input
+            self._outliers = deskew(xyz, frac, T)
+        return self._outliers
+
     # ------------------------------------------------------------------ stages
     def features(self, image: RangeImage) -> Features:
         """Ground, segmentation and feature extraction of one range image."""
@@ -223,18 +233,20 @@ class LidarOdometry(Frontend):
     @staticmethod
     def _points(image: RangeImage, idx: tuple[np.ndarray, np.ndarray]):
         rows, cols = idx
-        return image.xyz[rows, cols], image.fraction[cols], rows
+        # np.take of flat pixels: the same rows as image.xyz[rows, cols], several times faster
+        flat = image.xyz.reshape(-1, 3)
+        return np.take(flat, rows * image.shape[1] + cols, axis=0), image.fraction[cols], rows
 
     def _map(self, image, feats, T, deskew) -> tuple[RingCloud, RingCloud]:
         """This scan's edge and surface maps, deskewed with its final motion, for the next scan;
         ``last_outliers`` the same for the outlier cloud (LeGO-LOAM's mapping uses all three)."""
-        maps = []
-        for idx in (feats.less_sharp, feats.less_flat):
-            xyz, frac, rows = self._points(image, idx)
-            maps.append(RingCloud(deskew(xyz, frac, T), rows))
+        e_xyz, e_frac, e_rows = self._points(image, feats.less_sharp)
+        s_xyz, s_frac, s_rows = self._points(image, feats.less_flat)
+        # one deskew call for both (the same T): the per-call set-up is paid once
+        both = deskew(np.concatenate([e_xyz, s_xyz]), np.concatenate([e_frac, s_frac]), T)
         xyz, frac, _ = self._points(image, feats.outlier)
-        self.last_outliers = deskew(xyz, frac, T)
-        return maps[0], maps[1]
+        self._outliers, self._outlier_input = None, (xyz, frac, deskew, T)
+        return RingCloud(both[: len(e_xyz)], e_rows), RingCloud(both[len(e_xyz) :], s_rows)
 
     def register(
         self,
@@ -251,8 +263,10 @@ class LidarOdometry(Frontend):
         flat_xyz, flat_frac, _ = self._points(image, feats.flat)
         # deskewed once, with the guess: re-deskewing with the estimate inside the iterations
         # (LOAM's TransformToStart) feeds the estimate's error back into its own inputs
-        sp = deskew(sharp_xyz, sharp_frac, guess)
-        fp = deskew(flat_xyz, flat_frac, guess)
+        both = deskew(
+            np.concatenate([sharp_xyz, flat_xyz]), np.concatenate([sharp_frac, flat_frac]), guess
+        )
+        sp, fp = both[: len(sharp_xyz)], both[len(sharp_xyz) :]
         up = self._integrator.pose[2, :3]  # odom's z in the previous scan frame (estimated)
         x = opt.from_matrix(guess)
         kw = {

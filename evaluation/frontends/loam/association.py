@@ -41,7 +41,7 @@ class RingCloud:
             )
         self.points, self.rings = points, rings
         self.tree = cKDTree(points) if len(points) else None
-        self.ring_tree = cKDTree(np.c_[points, rings * RING_GAP]) if len(points) else None
+        self.ring_tree = cKDTree(_with_ring(points, rings)) if len(points) else None
 
     def __len__(self) -> int:
         return len(self.points)
@@ -52,9 +52,26 @@ class RingCloud:
 
     def nearest_on_ring(self, q: np.ndarray, ring: np.ndarray, max_dist: float, k: int = 1):
         """Distances and indices (N,) of the k-th nearest point on ``ring`` (inf / N: none)."""
-        q4 = np.c_[q, ring * RING_GAP]
-        d, i = self.ring_tree.query(q4, k=[k], distance_upper_bound=max_dist)
+        d, i = self.ring_tree.query(_with_ring(q, ring), k=[k], distance_upper_bound=max_dist)
         return d[:, 0], i[:, 0]
+
+    def nearest_on_rings(self, q: np.ndarray, rings: np.ndarray, max_dist: float, k: int = 1):
+        """``nearest_on_ring`` for each row of ``rings`` (M, N) in one tree query: the k nearest
+        distances and indices (M, N, k) of ``q`` (N, 3) on ring ``rings[m]``."""
+        m, n = rings.shape
+        q4 = np.empty((m, n, 4))
+        q4[:, :, :3] = q
+        q4[:, :, 3] = rings * RING_GAP
+        d, i = self.ring_tree.query(q4.reshape(-1, 4), k=k, distance_upper_bound=max_dist)
+        return d.reshape(m, n, k), i.reshape(m, n, k)
+
+
+def _with_ring(q: np.ndarray, ring: np.ndarray) -> np.ndarray:
+    """(N, 4) rows (x, y, z, ring * RING_GAP)."""
+    q4 = np.empty((len(q), 4))
+    q4[:, :3] = q
+    q4[:, 3] = ring * RING_GAP
+    return q4
 
 
 @dataclass
@@ -88,7 +105,8 @@ def _fit(points: np.ndarray, weight: np.ndarray):
 
 def _gather(cloud: RingCloud, d: np.ndarray, i: np.ndarray):
     ok = np.isfinite(d)
-    return np.where(ok[..., None], cloud.points[np.where(ok, i, 0)], 0.0), ok.astype(float)
+    near = np.take(cloud.points, np.where(ok, i, 0), axis=0)  # = points[...], faster
+    return np.where(ok[..., None], near, 0.0), ok.astype(float)
 
 
 def match_edges(
@@ -123,14 +141,11 @@ def match_edges(
     ok = np.isfinite(dj)
     idx, j, qq = np.flatnonzero(ok), j[ok], q[ok]
     ring_j = edges.rings[j]
-    pts = [edges.points[j][:, None]]
-    wts = [np.ones((len(idx), 1))]
-    for offset in (-2, -1, 1, 2):
-        d, i = edges.nearest_on_ring(qq, ring_j + offset, max_dist)
-        p, w = _gather(edges, d, i)
-        pts.append(p[:, None])
-        wts.append(w[:, None])
-    P, W = np.concatenate(pts, axis=1), np.concatenate(wts, axis=1)
+    offsets = np.array([-2.0, -1.0, 1.0, 2.0])[:, None]
+    d, i = edges.nearest_on_rings(qq, ring_j + offsets, max_dist)  # (4, N, 1)
+    p, w = _gather(edges, d[:, :, 0].T, i[:, :, 0].T)  # (N, 4, 3), (N, 4)
+    P = np.concatenate([np.take(edges.points, j, axis=0)[:, None], p], axis=1)
+    W = np.concatenate([np.ones((len(idx), 1)), w], axis=1)
     ok = W.sum(axis=1) >= min_points
     if not ok.any():
         return empty
@@ -166,17 +181,12 @@ def match_planes(
     ok = np.isfinite(dj)
     idx, j, qq = np.flatnonzero(ok), j[ok], q[ok]
     ring_j = planes.rings[j]
-    q4 = np.c_[qq, ring_j * RING_GAP]
-    d_same, i_same = planes.ring_tree.query(q4, k=k, distance_upper_bound=max_dist)
-    best = None
-    for offset in (-1, 1):
-        q4[:, 3] = (ring_j + offset) * RING_GAP
-        d, i = planes.ring_tree.query(q4, k=k, distance_upper_bound=max_dist)
-        if best is None:
-            best = (d, i)
-        else:
-            closer = d[:, 0] < best[0][:, 0]
-            best = (np.where(closer[:, None], d, best[0]), np.where(closer[:, None], i, best[1]))
+    offsets = np.array([0.0, -1.0, 1.0])[:, None]
+    d, i = planes.nearest_on_rings(qq, ring_j + offsets, max_dist, k=k)  # (3, N, k)
+    d_same, i_same = d[0], i[0]
+    # the closer of the two neighbouring rings (by their nearest point)
+    closer = d[2, :, 0] < d[1, :, 0]
+    best = (np.where(closer[:, None], d[2], d[1]), np.where(closer[:, None], i[2], i[1]))
     p1, w1 = _gather(planes, d_same, i_same)
     p2, w2 = _gather(planes, *best)
     ok = (w1.sum(axis=1) >= 2) & (w2.sum(axis=1) >= 1)

@@ -160,7 +160,9 @@ def extract_features(
     # less flat: every non-edge point, one per voxel and ring (the first in firing order)
     rest = np.flatnonzero(label <= 0)
     if len(rest) and less_flat_voxel > 0:
-        cell = np.floor(image.xyz[rows[rest], cols[rest]] / less_flat_voxel).astype(np.int64)
+        pixel = rows[rest] * n_cols + cols[rest]  # np.take: cheaper than xyz[rows, cols]
+        xyz = np.take(image.xyz.reshape(-1, 3), pixel, axis=0)
+        cell = np.floor(xyz / less_flat_voxel).astype(np.int64)
         cell += 1 << 16  # one int64 key per (ring, voxel): +-6.5 km at 0.2 m
         key = (rows[rest].astype(np.int64) << 51) | (cell[:, 0] << 34) | (cell[:, 1] << 17)
         _, first = np.unique(key | cell[:, 2], return_index=True)

@@ -75,28 +75,30 @@ def from_matrix(T: np.ndarray) -> np.ndarray:
 
 
 def _plane_residuals(x, p, n, d):
-    R, dR = _rot(x[ROLL], x[PITCH], x[YAW])
+    """Residuals (N, 1) and their Jacobian (N, 1, 3) in PLANE_VARS' order (the only columns
+    the plane step uses)."""
+    R, (dRx, dRy, _) = _rot(x[ROLL], x[PITCH], x[YAW])
     q = p @ R.T + x[:3]
     r = np.einsum("ij,ij->i", n, q) + d
-    J = np.zeros((len(p), 6))
-    J[:, :3] = n
-    for col, D in zip((ROLL, PITCH, YAW), dR):
-        J[:, col] = np.einsum("ij,ij->i", n, p @ D.T)
+    J = np.empty((len(p), 3))
+    J[:, 0] = np.einsum("ij,ij->i", n, p @ dRx.T)
+    J[:, 1] = np.einsum("ij,ij->i", n, p @ dRy.T)
+    J[:, 2] = n[:, TZ]
     return r[:, None], J[:, None, :]
 
 
 def _edge_residuals(x, p, a, u):
-    R, dR = _rot(x[ROLL], x[PITCH], x[YAW])
+    """Residuals (N, 3) and their Jacobian (N, 3, 3) in EDGE_VARS' order."""
+    R, (_, _, dRz) = _rot(x[ROLL], x[PITCH], x[YAW])
     q = p @ R.T + x[:3]
 
     def off_line(v):  # (I - u u^T) v per row, without forming the (N, 3, 3) projectors
         return v - np.sum(v * u, axis=1)[:, None] * u
 
     r = off_line(q - a)
-    J = np.zeros((len(p), 3, 6))
-    J[:, :, :3] = np.eye(3)[None] - u[:, :, None] * u[:, None, :]
-    for col, D in zip((ROLL, PITCH, YAW), dR):
-        J[:, :, col] = off_line(p @ D.T)
+    J = np.empty((len(p), 3, 3))
+    J[:, :, :2] = np.eye(3)[None, :, :2] - u[:, :, None] * u[:, None, :2]
+    J[:, :, 2] = off_line(p @ dRz.T)
     return r, J
 
 
@@ -114,7 +116,7 @@ def _lm(x0, free, residuals, iterations, huber_m, degenerate_eigenvalue):
     cost, w = cost_of(r)
     proj = None
     for _ in range(iterations):
-        Jf = J[:, :, free].reshape(-1, len(free))
+        Jf = J.reshape(-1, len(free))  # the residuals' Jacobian holds the free columns only
         wr = np.repeat(w, r.shape[1])
         H = Jf.T @ (wr[:, None] * Jf)
         g = Jf.T @ (wr * r.reshape(-1))

@@ -71,9 +71,13 @@ def project(
     rows = rings.astype(np.int64)
     if rotation is not None:
         points = points @ np.asarray(rotation, dtype=np.float64).T
-    xyz = np.zeros((n_rings, n_columns, 3))
-    rng = np.zeros((n_rings, n_columns))
-    xyz[rows, cols] = points
-    rng[rows, cols] = np.linalg.norm(points, axis=1)
+    pixel = rows * n_columns + cols  # one flat index: cheaper than scattering by (rows, cols)
+    xyz = np.zeros((n_rings * n_columns, 3))
+    rng = np.zeros(n_rings * n_columns)
+    xyz[pixel] = points
+    # |p| as np.linalg.norm sums it (x^2 + y^2) + z^2, without its overhead
+    x, y, z = points[:, 0], points[:, 1], points[:, 2]
+    rng[pixel] = np.sqrt(x * x + y * y + z * z)
+    xyz, rng = xyz.reshape(n_rings, n_columns, 3), rng.reshape(n_rings, n_columns)
     fraction = np.arange(n_columns) / n_columns
     return RangeImage(xyz=xyz, range=rng, valid=rng > 0, fraction=fraction)

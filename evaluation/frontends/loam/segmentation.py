@@ -70,7 +70,9 @@ def segment(
     a_up = np.flatnonzero(up)
     for a, b in ((a_right, b_right), (a_up, a_up + n_cols)):
         ra, rb = flat_r[a], flat_r[b]
-        cos_a = np.einsum("ij,ij->i", flat_xyz[a], flat_xyz[b]) / (ra * rb)
+        # np.take of whole rows: the same values as flat_xyz[a], several times faster
+        xa, xb = np.take(flat_xyz, a, axis=0), np.take(flat_xyz, b, axis=0)
+        cos_a = np.einsum("ij,ij->i", xa, xb) / (ra * rb)
         np.clip(cos_a, -1.0, 1.0, out=cos_a)
         sin_a = np.sqrt(1.0 - cos_a * cos_a)
         d1, d2 = np.maximum(ra, rb), np.minimum(ra, rb)
