@@ -276,10 +276,13 @@ class LidarOdometry(Frontend):
         flat_xyz, flat_frac, _ = self._points(image, feats.flat)
         # deskewed once, with the guess: re-deskewing with the estimate inside the iterations
         # (LOAM's TransformToStart) feeds the estimate's error back into its own inputs
+        wall_xyz, wall_frac, _ = self._points(image, feats.wall)  # none without wall_planes
         both = deskew(
-            np.concatenate([sharp_xyz, flat_xyz]), np.concatenate([sharp_frac, flat_frac]), guess
+            np.concatenate([sharp_xyz, flat_xyz, wall_xyz]),
+            np.concatenate([sharp_frac, flat_frac, wall_frac]),
+            guess,
         )
-        sp, fp = both[: len(sharp_xyz)], both[len(sharp_xyz) :]
+        sp, fp, wp = np.split(both, [len(sharp_xyz), len(sharp_xyz) + len(flat_xyz)])
         up = self._integrator.pose[2, :3]  # odom's z in the previous scan frame (estimated)
         x = opt.from_matrix(guess)
         kw = {
@@ -287,10 +290,7 @@ class LidarOdometry(Frontend):
             "huber_m": p["huber_m"],
             "degenerate_eigenvalue": p["degeneracy_threshold"],
         }
-        wp = None
-        if p["wall_planes"]:
-            wall_xyz, wall_frac, _ = self._points(image, feats.wall)
-            wp = deskew(wall_xyz, wall_frac, guess)
+        wp = wp if p["wall_planes"] else None
         for _ in range(p["rounds"]):
             T = opt.to_matrix(x)
             m = match_planes(planes, _transform(T, fp), p["max_match_m"])

@@ -163,26 +163,27 @@ def extract_features(
         )
         c = np.where(picked | np.isnan(curv), np.nan, curv)
         edge_ok = ~np.isnan(c) & (c > edge_threshold) & ~is_ground
-        flat_ok = ~np.isnan(c) & (c < flat_threshold) & is_ground
+        low = ~np.isnan(c) & (c < flat_threshold)
         # LeGO-LOAM picks greedily and blocks each pick's 5 neighbours on either side; here a
         # pick must be the extreme of its +-5 neighbours among the candidates (the same spacing,
         # without the sequential loop)
-        hi = np.where(edge_ok, c, -np.inf)
-        lo = np.where(flat_ok, c, np.inf)
         size = 2 * k + 1
+        hi = np.where(edge_ok, c, -np.inf)
         is_max = edge_ok & (hi >= maximum_filter1d(hi, size, mode="constant", cval=-np.inf))
-        is_min = flat_ok & (lo <= minimum_filter1d(lo, size, mode="constant", cval=np.inf))
         idx, rank = _rank_in_group(np.flatnonzero(is_max), region, -c)
         label[idx[rank < n_less_sharp]] = 1
         label[idx[rank < n_sharp]] = 2
-        idx, rank = _rank_in_group(np.flatnonzero(is_min), region, c)
-        label[idx[rank < n_flat]] = -1
-        if n_wall > 0:  # LOAM's planar points off the floor (walls), picked like the flat ones
-            wall_ok = ~np.isnan(c) & (c < flat_threshold) & ~is_ground
-            lo = np.where(wall_ok, c, np.inf)
-            is_min = wall_ok & (lo <= minimum_filter1d(lo, size, mode="constant", cval=np.inf))
+
+        def lowest(ok: np.ndarray, n_pick: int) -> np.ndarray:
+            """Up to ``n_pick`` per region of the candidates ``ok``, lowest curvature first."""
+            lo = np.where(ok, c, np.inf)
+            is_min = ok & (lo <= minimum_filter1d(lo, size, mode="constant", cval=np.inf))
             idx, rank = _rank_in_group(np.flatnonzero(is_min), region, c)
-            wall = idx[rank < n_wall]
+            return idx[rank < n_pick]
+
+        label[lowest(low & is_ground, n_flat)] = -1
+        if n_wall > 0:  # LOAM's planar points off the floor (walls), picked like the flat ones
+            wall = lowest(low & ~is_ground, n_wall)
 
     def at(sel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return rows[sel], cols[sel]

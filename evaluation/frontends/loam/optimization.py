@@ -74,28 +74,18 @@ def from_matrix(T: np.ndarray) -> np.ndarray:
     return np.array([T[0, 3], T[1, 3], T[2, 3], roll, pitch, yaw])
 
 
-def _plane_residuals(x, p, n, d):
-    """Residuals (N, 1) and their Jacobian (N, 1, 3) in PLANE_VARS' order (the only columns
-    the plane step uses)."""
-    R, (dRx, dRy, _) = _rot(x[ROLL], x[PITCH], x[YAW])
+def _plane_residuals(x, p, n, d, free=PLANE_VARS):
+    """Residuals (N, 1) and their Jacobian (N, 1, len(free)) in ``free``'s order: PLANE_VARS
+    for the floor step, EDGE_VARS for the wall planes of the edge step."""
+    R, dR = _rot(x[ROLL], x[PITCH], x[YAW])
     q = p @ R.T + x[:3]
     r = np.einsum("ij,ij->i", n, q) + d
-    J = np.empty((len(p), 3))
-    J[:, 0] = np.einsum("ij,ij->i", n, p @ dRx.T)
-    J[:, 1] = np.einsum("ij,ij->i", n, p @ dRy.T)
-    J[:, 2] = n[:, TZ]
-    return r[:, None], J[:, None, :]
-
-
-def _wall_residuals(x, p, n, d):
-    """Plane distances (N, 1) and their Jacobian (N, 1, 3) in EDGE_VARS' order: the wall
-    planes of the edge step."""
-    R, (_, _, dRz) = _rot(x[ROLL], x[PITCH], x[YAW])
-    q = p @ R.T + x[:3]
-    r = np.einsum("ij,ij->i", n, q) + d
-    J = np.empty((len(p), 3))
-    J[:, 0], J[:, 1] = n[:, TX], n[:, TY]
-    J[:, 2] = np.einsum("ij,ij->i", n, p @ dRz.T)
+    J = np.empty((len(p), len(free)))
+    for col, var in enumerate(free):
+        if var < ROLL:  # a translation: d(n . t)/dt = n
+            J[:, col] = n[:, var]
+        else:
+            J[:, col] = np.einsum("ij,ij->i", n, p @ dR[var - ROLL].T)
     return r[:, None], J[:, None, :]
 
 
@@ -217,7 +207,7 @@ def solve_edges(
 
         def residuals(y):
             r_e, J_e = _edge_residuals(y, p, point, direction)
-            r_w, J_w = _wall_residuals(y, wp, walls[1], walls[2])
+            r_w, J_w = _plane_residuals(y, wp, walls[1], walls[2], EDGE_VARS)
             # one residual row of width 3 per match: a plane's distance padded with zeros
             r = np.zeros((len(wp), 3))
             J = np.zeros((len(wp), 3, 3))

@@ -65,10 +65,10 @@ def test_planes_are_the_floor(pair):
 def test_wall_planes_are_vertical(room, pair):
     """match_planes with max_level 0.17 (normals within 10 deg of horizontal): the room's walls
     and pillars, for ``lidar(wall_planes=True)``; the same points as floor queries find none."""
+    _, planes, _, _ = pair
     A = room.pose(0.0, 0.0, yaw=0.1)
     B = A @ room.pose(0.08, 0.01, yaw=np.radians(1.5))
-    (ia, fa), (ib, _) = _features(room, A, 3), _features(room, B, 4)
-    planes = RingCloud(ia.xyz[fa.less_flat], fa.less_flat[0])
+    ib, _ = _features(room, B, 4)
     fb = extract_features(ib, extract_ground(ib), segment(ib, extract_ground(ib)).keep, n_wall=4)
     T = np.linalg.inv(A @ room.T_BL) @ B @ room.T_BL
     walls = ib.xyz[fb.wall] @ T[:3, :3].T + T[:3, 3]
