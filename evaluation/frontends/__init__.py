@@ -99,13 +99,19 @@ def make_vineslam_lidar_inertial(**kw) -> Frontend:
 def make_vineslam_pgo(prior: str = "lidar", odometry_options: dict | None = None, **kw) -> Frontend:
     """slamgym-pgo over the vineslam particle filter (the seed's future work, issue #19): the
     filter on odometry ``prior`` is the graph's odometry; ``odometry_options`` go to the filter,
-    keywords to :class:`~.pgo.config.PgoConfig` (docs/vineslam.md)."""
+    keywords to :class:`~.pgo.config.PgoConfig` (docs/vineslam.md).
+
+    ``ground`` is off by default: the filter localises in its own map, so a step of its pose
+    can be a correction (a jump back onto the map after the wheels slipped on a ramp), not a
+    wheeled robot's motion, and rebuilding that step's rise drops part of it (docs/vineslam.md,
+    "Ground motion under a localiser"). Attitude and floor levels still hold z."""
     from slamgym.evaluation.frontends.slamgym_pgo import SlamgymPgo
 
     options = dict(odometry_options or {})
     if "prior" in options:
         raise ValueError("vineslam-pgo takes its filter's prior as prior=, not in odometry_options")
     options["prior"] = prior
+    kw.setdefault("ground", False)
     return SlamgymPgo("vineslam", options, name="vineslam-pgo", **kw)
 
 

@@ -7,6 +7,7 @@ import json
 import gymnasium as gym
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from slamgym.agents import RouteFollower
 from slamgym.evaluation.frontends import (
@@ -107,14 +108,43 @@ def test_without_a_loop_the_graph_follows_the_filter():
     index = np.searchsorted(stamps, kf_stamps)
     np.testing.assert_allclose(np.asarray(stamps)[index], kf_stamps)
     np.testing.assert_allclose(kf_poses, filter_poses[index], atol=1e-6)
-    # with pgo's defaults (IMU attitude, ground motion, floor level) x, y stay the filter's and
-    # z is held: the filter's z was 0.033 m off after these 3 m, the graph's 0.006 m
+    # with its defaults (IMU attitude, floor levels; no ground motion) x, y stay the filter's and
+    # z is held: the filter's z was 0.024 m off after these 3 m, the graph's 0.005 m
     gt = np.array(gt)
     gap_xy = np.linalg.norm(out_full[:, :2, 3] - filter_poses[:, :2, 3], axis=1)
-    assert gap_xy.max() < 0.002, gap_xy.max()  # measured 0.2 mm
+    assert gap_xy.max() < 0.002, gap_xy.max()  # measured 0.07 mm
     z_err = {
         "filter": np.abs(filter_poses[:, 2, 3] - gt[:, 2, 3]).max(),
         "graph": np.abs(out_full[:, 2, 3] - gt[:, 2, 3]).max(),
     }
     assert z_err["graph"] < 0.015 and z_err["graph"] < 0.5 * z_err["filter"], z_err
     assert full.stats["attitude"] == full.stats["keyframes"] - 1 and full.stats["floor"] > 0
+
+
+def test_ground_motion_is_off_because_it_drops_a_localisers_correction():
+    """The Ramp30 case (measured, docs/vineslam.md): the filter, pitched 30 deg on the ramp,
+    thinks it is 0.67 m behind and 0.24 m below where it is; back on the map it jumps forward.
+    Rebuilding that step's rise from its rotation, as for a wheeled robot's motion, keeps only
+    its body-frame x and y: the world displacement loses centimetres for good. vineslam-pgo
+    turns it off; slamgym-pgo (KISS-ICP without the floor) keeps it."""
+    from slamgym.evaluation.frontends.pgo.config import PgoConfig
+    from slamgym.evaluation.frontends.pgo.vertical import GroundMotion
+
+    assert make_frontend("vineslam-pgo").config()["ground"] is False
+    assert make_frontend("vineslam-pgo", ground=True).config()["ground"] is True
+    assert make_frontend("slamgym-pgo").config()["ground"] is True
+    pitched = np.eye(4)
+    pitched[:3, :3] = Rotation.from_euler("y", -30.0, degrees=True).as_matrix()
+    jumped = pitched.copy()
+    jumped[:3, 3] += [0.67, 0.0, 0.24]  # world-frame correction, no rotation (< 5 deg/s)
+    moved = {}
+    for ground in (True, False):
+        motion = GroundMotion(PgoConfig(ground=ground))
+        motion.start(pitched, 0.0)
+        motion.advance(pitched, jumped, 0.1)
+        moved[ground] = motion.pose[:3, 3] - pitched[:3, 3]
+    np.testing.assert_allclose(moved[False], [0.67, 0.0, 0.24], atol=1e-12)
+    # kept: the body-frame x (0.67 cos 30 + 0.24 sin 30 = 0.700 m) at zero rise, its body z
+    # (-0.127 m) dropped, so the world displacement is (0.606, 0, 0.350): 6 cm short along
+    # the lane and 11 cm too high
+    np.testing.assert_allclose(moved[True], [0.606, 0.0, 0.350], atol=1e-3)
