@@ -190,6 +190,7 @@ class NavigateEnv(gym.Env):
         if pose_source == "slam":
             self.frontend = make_frontend(frontend)
             self.sensors = SensorRig(sim, LidarConfig(), ImuConfig(), ENCODER_TICKS, None)
+            self.sensors.set_driver_offsets(self.realism)
             self.encoders = self.sensors.encoders
             self._frontend_spec = FrontendSpec.from_env(self.sensors)
             self._full_sensing = frontend != "wheel"

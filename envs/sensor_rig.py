@@ -17,7 +17,7 @@ from slamgym.sensors.camera import Camera, CameraConfig
 from slamgym.sensors.encoders import WheelEncoders
 from slamgym.sensors.imu import Imu, ImuConfig
 from slamgym.sensors.lidar import LidarConfig, Vlp16
-from slamgym.sensors.lidar_unit import build_lidar_unit
+from slamgym.sensors.lidar_unit import build_lidar_unit, driver_heights
 
 
 class SensorRig:
@@ -61,6 +61,13 @@ class SensorRig:
     @property
     def unwrapped(self) -> SensorRig:
         return self
+
+    def set_driver_offsets(self, realism: Realism) -> None:
+        """Convert points as ``realism``'s LiDAR driver does before any unit is drawn (its
+        known per-laser heights), so a conversion taken before the first reset equals the one
+        after it."""
+        known = None if realism.is_ideal else driver_heights(realism.lidar, self.lidar.config.rings)
+        self.lidar.set_driver_offsets(known)
 
     def set_unit(self, realism: Realism, draws: UnitDraws | None) -> None:
         """Make the sensors those of the unit ``draws`` (None: nominal, ideal sensors)."""

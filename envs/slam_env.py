@@ -215,6 +215,7 @@ class SlamEnv(gym.Env):
             lidar_threads,
             intensity=self.realism.lidar.echo,
         )
+        self.sensors.set_driver_offsets(self.realism)  # lidar_points before the first reset
         self.route = self.spec_data.route
         self.max_steps = episode_steps(self.spec_data.name, self.laps)
 

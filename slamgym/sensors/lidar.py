@@ -152,6 +152,9 @@ class Vlp16:
         self._true = np.full((n_r, n_c), np.inf, dtype=np.float32)
         self._dynamic_cutoff = cfg.max_range + _DYNAMIC_CUTOFF_MARGIN
         self.unit: LidarUnit | None = None  # a unit's per-laser geometry (realism), or nominal
+        # the heights the driver adds to its points (m per laser; None: none); known from the
+        # sensor model, so set before any unit is drawn (set_driver_offsets) and by set_unit
+        self.driver_offsets: np.ndarray | None = None
         self._t_ext = self.extrinsic[:3, 3].copy()
         # moving geoms as they were during each substep (filled by cast_dynamic)
         n_g = len(self.dynamic.geom_ids)
@@ -166,6 +169,17 @@ class Vlp16:
         if unit is not None and unit.rings != self.config.rings:
             raise ValueError(f"a unit of {unit.rings} lasers for a {self.config.rings}-ring LiDAR")
         self.unit = unit
+        self.driver_offsets = None if unit is None else unit.driver_offsets
+
+    def set_driver_offsets(self, heights: np.ndarray | None) -> None:
+        """The per-laser heights (m) :meth:`points` adds, as the driver does (None: none)."""
+        if heights is not None:
+            heights = np.asarray(heights, dtype=np.float64)
+            if heights.shape != (self.config.rings,):
+                raise ValueError(
+                    f"driver offsets of shape {heights.shape} for {self.config.rings} rings"
+                )
+        self.driver_offsets = heights
 
     def begin_scan(self) -> None:
         """Start a revolution: forget the moving geoms recorded for the previous one."""
@@ -396,8 +410,8 @@ class Vlp16:
         hit = ranges > 0
         rows, cols = np.nonzero(hit)
         pts = self.directions[rows, cols] * ranges[rows, cols].astype(np.float64)[:, None]
-        if self.unit is not None:  # the driver's known per-laser origin heights
-            pts[:, 2] += self.unit.driver_offsets[rows]
+        if self.driver_offsets is not None:  # the driver's known per-laser origin heights
+            pts[:, 2] += self.driver_offsets[rows]
         return pts, self.column_times[cols], rows
 
     def intensity(self, ranges: np.ndarray) -> np.ndarray:

@@ -204,17 +204,21 @@ def _fill_rays(coef, heights, origins, u, w, out):
             out[r, c, 5] = a * uz + b * vz + k * wz
 
 
+def driver_heights(realism: LidarRealism, rings: int) -> np.ndarray:
+    """The per-laser origin heights (m) of ``realism``'s VLP-16, which its driver adds to the
+    points (the manual's table, known, not drawn); zeros without ``vertical_offsets``."""
+    if not realism.vertical_offsets:
+        return np.zeros(rings)
+    if rings != len(VLP16_VERTICAL_OFFSETS_M):
+        raise ValueError(f"the VLP-16 offset table has 16 lasers; the LiDAR has {rings}")
+    return np.asarray(VLP16_VERTICAL_OFFSETS_M, dtype=np.float64)
+
+
 def build_lidar_unit(lidar, model, realism: LidarRealism, draws) -> LidarUnit:
     """The unit of ``draws`` (:class:`~slamgym.realism.UnitDraws`) for the :class:`Vlp16`
     ``lidar`` in ``model``."""
     cfg = lidar.config
-    n = cfg.rings
-    if realism.vertical_offsets:
-        if n != len(VLP16_VERTICAL_OFFSETS_M):
-            raise ValueError(f"the VLP-16 offset table has 16 lasers; the LiDAR has {n}")
-        heights = np.asarray(VLP16_VERTICAL_OFFSETS_M)
-    else:
-        heights = np.zeros(n)
+    heights = driver_heights(realism, cfg.rings)
     faces = None
     if realism.echo:
         geoms = np.asarray(lidar.static.face_geom)

@@ -69,6 +69,22 @@ def test_rings_see_the_floor_from_their_own_heights():
     assert np.abs(raw[:, 2] + above[hit]).max() > 0.01
 
 
+def test_the_point_conversion_is_the_same_before_the_first_reset():
+    """The driver's heights are the sensor model's, not a drawn unit's: a conversion taken
+    from an env that was never reset (a replay of recorded ranges) equals the one after a
+    reset; the ideal profile adds none."""
+    env = SlamEnv("Static", lidar_noise_std=0.0)
+    ranges, _ = _scan_at_rest(env)
+    fresh = SlamEnv("Static")  # never reset
+    before, after = fresh.lidar_points(ranges), env.lidar_points(ranges)
+    for a, b in zip(before, after):
+        np.testing.assert_array_equal(a, b)
+    ideal = SlamEnv("Static", profile="ideal").lidar_points(ranges)[0]
+    dz = before[0][:, 2] - ideal[:, 2]
+    assert np.isin(np.round(dz, 9), np.round(VLP16_VERTICAL_OFFSETS_M, 9)).all()
+    assert np.abs(dz).max() > 0.01
+
+
 def test_elevation_errors_move_the_floor_rings_as_drawn():
     lidar = replace(NO_LIDAR, elevation_error_deg=0.1, range_offset_error_m=0.02)
     env = SlamEnv("Static", lidar_noise_std=0.0, profile=_profile(lidar))
