@@ -4,7 +4,7 @@ A change to an odometry front-end can be compared on the very same scans without
 again: the first run records ``--scenario`` for ``--laps`` (the bench's conditions: realistic
 profile, seeded variation, ``--seed``) to ``--cache``, later runs load it. For each
 ``--frontends`` entry (``name`` or ``name:{json options}``) it prints one JSON line: ATE,
-RTE and RRE at Δ = 10 m and the RTE at 1 m (evo's definitions, ``slamgym.evaluation.metrics``),
+RTE and RRE at Δ = 10 m and at 1 m (evo's definitions, ``slamgym.evaluation.metrics``),
 the forward distance from step 30 to 150 against the truth (``straight_pct``, the first
 straight of Static), the median CPU ms per update, and the mean per-scan yaw error (mdeg).
 
@@ -81,7 +81,8 @@ def replay(spec, seq, name: str, options: dict) -> dict:
     yaw_err = [math.degrees(yaw(e) - yaw(g)) for e, g in steps]
     row = {"frontend": name, "options": options, "ate_m": round(r10.ate_m, 4),
            "rte10_pct": round(r10.rte_pct, 3), "rre10_deg_m": round(r10.rre_deg_per_m, 4),
-           "rte1_pct": round(r1.rte_pct, 3), "distance_m": round(r10.distance_m, 1),
+           "rte1_pct": round(r1.rte_pct, 3), "rre1_deg_m": round(r1.rre_deg_per_m, 4),
+           "distance_m": round(r10.distance_m, 1),
            "cpu_ms_median": round(1000 * float(np.median(cpu[2:])), 1),
            "yaw_err_mdeg_per_scan": round(1000 * float(np.mean(yaw_err)), 2)}  # fmt: skip
     if len(seq) > 150:
