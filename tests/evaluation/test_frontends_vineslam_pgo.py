@@ -122,8 +122,8 @@ def test_without_a_loop_the_graph_follows_the_filter():
 
 
 def test_ground_motion_is_off_because_it_drops_a_localisers_correction():
-    """The Ramp30 case (measured, docs/vineslam.md): the filter, pitched 30 deg on the ramp,
-    thinks it is 0.67 m behind and 0.24 m below where it is; back on the map it jumps forward.
+    """A case like Ramp30's (docs/vineslam.md): the filter, pitched 30 deg on the ramp, thinks
+    it is 0.67 m behind and 0.24 m below where it is; back on the map it jumps forward.
     Rebuilding that step's rise from its rotation, as for a wheeled robot's motion, keeps only
     its body-frame x and y: the world displacement loses centimetres for good. vineslam-pgo
     turns it off; slamgym-pgo (KISS-ICP without the floor) keeps it."""
