@@ -71,6 +71,7 @@ from slamgym.rosbag.record import METADATA_FILE
 from slamgym.sensors.encoders import WheelEncoders
 from slamgym.sensors.imu import Imu, ImuConfig
 from slamgym.sensors.lidar import LidarConfig
+from slamgym.sensors.lidar_points import check_ranges, ranges_to_points
 
 
 class ScanGeometry:
@@ -85,15 +86,8 @@ class ScanGeometry:
 
     def points(self, ranges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(points (M,3) float64 lidar frame, times (M,) s since scan start, rings (M,))``."""
-        ranges = np.asarray(ranges)
-        shape = (self.config.rings, self.config.columns)
-        if ranges.shape != shape:
-            raise ValueError(f"ranges must have shape {shape}, got {ranges.shape}")
-        rows, cols = np.nonzero(ranges > 0)
-        pts = self.directions[rows, cols] * ranges[rows, cols].astype(np.float64)[:, None]
-        if self.driver_offsets is not None:
-            pts[:, 2] += self.driver_offsets[rows]
-        return pts, self.column_times[cols], rows
+        ranges = check_ranges(ranges, self.config)
+        return ranges_to_points(ranges, self.directions, self.column_times, self.driver_offsets)
 
 
 def is_slamgym_bag(path: str | os.PathLike) -> bool:

@@ -35,6 +35,7 @@ from slamgym.constants import (
 )
 from slamgym.sensors.dynamic_caster import DynamicCaster
 from slamgym.sensors.lidar_config import LidarConfig, is_int
+from slamgym.sensors.lidar_points import check_ranges, ranges_to_points, synthetic_intensity
 from slamgym.sensors.lidar_unit import LidarUnit
 from slamgym.sensors.raycast import StaticScene
 from slamgym.transforms import PoseSegments, interpolate_poses
@@ -393,34 +394,19 @@ class Vlp16:
         )
         return Y[:, :, :3], p + Y[:, :, 3]
 
-    def _check_ranges(self, ranges: np.ndarray) -> np.ndarray:
-        ranges = np.asarray(ranges)
-        shape = (self.config.rings, self.config.columns)
-        if ranges.shape != shape:
-            raise ValueError(f"ranges must have shape {shape}, got {ranges.shape}")
-        return ranges
-
     def points(self, ranges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Returns as points: ``(points (M,3) float64 lidar frame, times (M,) s, rings (M,))``.
 
         No-returns (0) are dropped; points are ordered ring by ring, then by column. Each point
-        is in the sensor frame at its column's firing time ``times`` (s since scan start).
+        is in the sensor frame at its column's firing time ``times`` (s since scan start), with
+        the driver's known per-laser origin heights added (:mod:`.lidar_points`).
         """
-        ranges = self._check_ranges(ranges)
-        hit = ranges > 0
-        rows, cols = np.nonzero(hit)
-        pts = self.directions[rows, cols] * ranges[rows, cols].astype(np.float64)[:, None]
-        if self.driver_offsets is not None:  # the driver's known per-laser origin heights
-            pts[:, 2] += self.driver_offsets[rows]
-        return pts, self.column_times[cols], rows
+        ranges = check_ranges(ranges, self.config)
+        return ranges_to_points(ranges, self.directions, self.column_times, self.driver_offsets)
 
     def intensity(self, ranges: np.ndarray) -> np.ndarray:
         """Synthetic intensity (rings, columns) float32, as in the seed's Webots plugin.
 
         ``255 (1 - r / max_range)``: higher when closer; 0 for no-returns.
         """
-        ranges = self._check_ranges(ranges).astype(np.float32)
-        out = np.float32(255.0) * (np.float32(1.0) - ranges / np.float32(self.config.max_range))
-        out = np.clip(out, 0.0, 255.0)
-        out[ranges <= 0] = 0.0
-        return out
+        return synthetic_intensity(check_ranges(ranges, self.config), self.config.max_range)
