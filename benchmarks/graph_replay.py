@@ -28,7 +28,7 @@ from slamgym.evaluation.frontends import FrontendSpec
 from slamgym.evaluation.frontends.base import Frontend
 from slamgym.evaluation.frontends.slamgym_pgo import SlamgymPgo
 from slamgym.evaluation.metrics import evaluate
-from slamgym.trajectory import Trajectory
+from slamgym.trajectory import Trajectory, read_tum
 
 
 class RecordedOdometry(Frontend):
@@ -56,17 +56,15 @@ class RecordedOdometry(Frontend):
         return {"name": self.name, "source": self.source}
 
 
-def load_poses(path: Path) -> np.ndarray:
-    rows = np.loadtxt(path, ndmin=2)
-    if rows.shape[1] != 8:
-        raise ValueError(f"{path}: {rows.shape[1]} columns; expected TUM's 8 (t x y z qx qy qz qw)")
-    return Trajectory.from_xyz_quat(rows[:, 0], rows[:, 1:4], rows[:, 4:8]).poses
+def run_graph(spec, seq, poses: np.ndarray, source: str, options: dict):
+    """(the graph after the drive, its output per scan) over the recorded ``poses``."""
+    fe = SlamgymPgo(RecordedOdometry(poses, source), **options)
+    fe.reset(spec)
+    return fe, [np.array(fe.update(obs, t)) for obs, t, _ in seq]
 
 
 def replay(spec, seq, poses: np.ndarray, source: str, options: dict, delta: float = 10.0) -> dict:
-    fe = SlamgymPgo(RecordedOdometry(poses, source), **options)
-    fe.reset(spec)
-    est = [np.array(fe.update(obs, t)) for obs, t, _ in seq]
+    fe, est = run_graph(spec, seq, poses, source, options)
     stamps = [t for _, t, _ in seq]
     r = evaluate(Trajectory(stamps, [G for _, _, G in seq]), Trajectory(stamps, est), delta)
     return {"options": options, "ate_m": round(r.ate_m, 4), "rte_pct": round(r.rte_pct, 3),
@@ -82,7 +80,7 @@ def main(argv=None) -> list[dict]:
     ap.add_argument("options", nargs="*", default=["{}"], help="JSON PgoConfig fields, each")
     args = ap.parse_args(argv)
     spec, seq = pickle.loads(Path(args.cache).read_bytes())
-    poses = load_poses(Path(args.odometry))
+    poses = read_tum(args.odometry).poses
     if len(poses) != len(seq):
         raise SystemExit(f"{args.odometry}: {len(poses)} poses for a drive of {len(seq)} scans")
     env = gym.make("slamgym/Static-v0")  # the env's point conversion (not pickled)

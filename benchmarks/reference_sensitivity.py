@@ -29,14 +29,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from slamgym.evaluation.metrics import evaluate
-from slamgym.trajectory import Trajectory
-
-
-def load_tum(path: Path) -> Trajectory:
-    rows = np.loadtxt(path, ndmin=2)
-    if rows.shape[1] != 8:
-        raise ValueError(f"{path}: {rows.shape[1]} columns; expected TUM's 8 (t x y z qx qy qz qw)")
-    return Trajectory.from_xyz_quat(rows[:, 0], rows[:, 1:4], rows[:, 4:8], name=path.stem)
+from slamgym.trajectory import Trajectory, read_tum
 
 
 def rotated_body(traj: Trajectory, axis: str, degrees: float) -> Trajectory:
@@ -78,7 +71,7 @@ def main(argv=None) -> list[dict]:
     for path in (gt_path, est_path):
         if not path.is_file():
             raise SystemExit(f"{path} not found; expected a bench run's <scenario>/ folder")
-    gt, est = load_tum(gt_path), load_tum(est_path)
+    gt, est = read_tum(gt_path), read_tum(est_path)
     rows = [{"case": "as run", **score(gt, est, args.delta)}]
     print(json.dumps(rows[-1]), flush=True)
     for angle in (float(a) for a in args.angles.split(",")):

@@ -42,12 +42,9 @@ def test_the_graph_over_recorded_poses_is_the_live_graph():
         done = term or trunc
     env.close()
     assert live.stats["keyframes"] >= 2
-    row = graph_replay.replay(spec, seq, np.array(fed), "wheel", {}, delta=1.0)
-    again = SlamgymPgo(graph_replay.RecordedOdometry(np.array(fed)))
-    again.reset(spec)
-    replayed = [np.array(again.update(o, t)) for o, t, _ in seq]
+    again, replayed = graph_replay.run_graph(spec, seq, np.array(fed), "wheel", {})
     np.testing.assert_array_equal(np.array(replayed), np.array(out))
-    assert row["stats"] == live.stats
+    assert again.stats == live.stats
     with pytest.raises(IndexError, match="3 poses, asked for pose 3"):
         short = graph_replay.RecordedOdometry(np.array(fed[:3]), "short")
         for _ in range(4):
