@@ -101,10 +101,19 @@ def make_vineslam_pgo(prior: str = "lidar", odometry_options: dict | None = None
     filter on odometry ``prior`` is the graph's odometry; ``odometry_options`` go to the filter,
     keywords to :class:`~.pgo.config.PgoConfig` (docs/vineslam.md).
 
-    ``ground`` is off by default: the filter localises in its own map, so a step of its pose
-    can be a correction (a jump back onto the map after the wheels slipped on a ramp), not a
-    wheeled robot's motion, and rebuilding that step's rise drops part of it (docs/vineslam.md,
-    "Ground motion under a localiser"). Attitude and floor levels still hold z."""
+    Three of pgo's defaults differ, because the filter localises in its own map rather than
+    matching scans (docs/vineslam.md, "vineslam-pgo's own defaults"):
+
+    * ``ground=False``: a step of the filter's pose can be a correction (a jump back onto the
+      map after the wheels slipped on a ramp), not a wheeled robot's motion, and rebuilding that
+      step's rise drops part of it. Attitude and floor levels still hold z.
+    * ``wheel="off"``: the filter already moves a share of its particles by the wheels where
+      its LiDAR prior fails, so pgo's wheel factors and the keyframes that the wheels' travel
+      alone makes due count the wheels a second time (on the slippery zone, wheels spinning).
+    * ``relinearize_threshold=1e-4``: pgo's 0.01 rad is above the graph's odometry, loop,
+      attitude and floor rotation sigmas (<= 0.005 rad); without a loop the graph's yaw left
+      the filter's by up to 0.13 deg at 0.01, 0.06 deg at 1e-4.
+    """
     from slamgym.evaluation.frontends.slamgym_pgo import SlamgymPgo
 
     options = dict(odometry_options or {})
@@ -112,6 +121,8 @@ def make_vineslam_pgo(prior: str = "lidar", odometry_options: dict | None = None
         raise ValueError("vineslam-pgo takes its filter's prior as prior=, not in odometry_options")
     options["prior"] = prior
     kw.setdefault("ground", False)
+    kw.setdefault("wheel", "off")
+    kw.setdefault("relinearize_threshold", 1e-4)
     return SlamgymPgo("vineslam", options, name="vineslam-pgo", **kw)
 
 

@@ -124,7 +124,7 @@ class SlamgymPgo(Frontend):
             self.wheel.reset(spec)
         self._wheel_pose = np.eye(4)
         self._T_bl = np.asarray(spec.extrinsics["lidar"], dtype=float)  # base_link<-lidar
-        self.graph = PoseGraph()
+        self.graph = PoseGraph(relinearize_threshold=self.cfg.relinearize_threshold)
         self.stats = dict.fromkeys(STATS, 0)
         self.attitude: Attitude | None = None
         if cfg.attitude == "imu":

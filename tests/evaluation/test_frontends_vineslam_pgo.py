@@ -29,20 +29,23 @@ def test_registry_builds_the_graph_over_the_filter():
     assert cfg["odometry_config"]["name"] == "vineslam"
     assert cfg["odometry_config"]["prior"] == "lidar"  # vineslam's, the best prior measured
     assert cfg["odometry_config"]["fallback"] == "wheel"
-    assert cfg["wheel"] == "degenerate" and cfg["attitude"] == "imu"  # slamgym-pgo's defaults
-    assert fe.requires() == fe.odometry.requires() | {"lidar", "wheels", "imu"}
+    assert cfg["attitude"] == "imu"  # slamgym-pgo's default; three of its defaults differ:
+    assert cfg["ground"] is False and cfg["wheel"] == "off"
+    assert cfg["relinearize_threshold"] == 1e-4
+    assert make_frontend("slamgym-pgo").config()["relinearize_threshold"] == 0.01
+    assert fe.requires() == fe.odometry.requires() | {"lidar", "imu"}
     assert make_frontend("slamgym-pgo").config()["name"] == "slamgym-pgo"  # not renamed
     # the prior, the filter's options and the graph's parameters reach their parts
     options = {"particles": 7}
-    fe = make_frontend("vineslam-pgo", prior="wheel", odometry_options=options, wheel="off")
+    fe = make_frontend("vineslam-pgo", prior="wheel", odometry_options=options, wheel="always")
     cfg = fe.config()
     assert cfg["odometry_config"]["prior"] == "wheel" and cfg["odometry_config"]["gyro"] is True
-    assert cfg["odometry_config"]["particles"] == 7 and cfg["wheel"] == "off"
+    assert cfg["odometry_config"]["particles"] == 7 and cfg["wheel"] == "always"
     assert fe.requires() == {"lidar", "wheels", "imu"}  # the wheel prior's gyro needs the IMU
     no_imu = make_frontend(
         "vineslam-pgo", prior="wheel", odometry_options={"gyro": False}, attitude="off"
     )
-    assert no_imu.requires() == {"lidar", "wheels"}  # the wheel prior; the graph's wheel factors
+    assert no_imu.requires() == {"lidar", "wheels"}  # the wheel prior
     # run when named or with "all" (every registered name), not in the default eight
     assert "vineslam-pgo" in FRONTENDS and "vineslam-pgo" not in BENCHMARK_FRONTENDS
 

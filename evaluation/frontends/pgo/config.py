@@ -162,6 +162,9 @@ class PgoConfig:
     floor_match_deg: float = positive(2.0, "deg")
     floor_match_m: float = positive(0.15, "m")
     floor_output: bool = flag(True)
+    # iSAM2 relinearises a keyframe whose update exceeds this (rad / m); far above the factors'
+    # sigmas it leaves the incremental solution off the batch optimum (tests/evaluation/pgo)
+    relinearize_threshold: float = positive(0.01, "rad / m")
     # a scan with fewer points than this fraction of the recent median is left out of submaps
     min_scan_fraction: float = fraction(0.5)
     # loop closure ICP's acceptance thresholds (a Checks, or the dict dump() writes)

@@ -18,7 +18,7 @@ BAD = {float: -1.0, int: 0, bool: "yes", str: "sometimes", Checks: 3}
 
 
 def test_every_field_has_a_default_and_a_rule():
-    assert len(FIELDS) == 41
+    assert len(FIELDS) == 42
     for f in FIELDS:
         has_default = f.default is not dataclasses.MISSING
         has_default |= f.default_factory is not dataclasses.MISSING

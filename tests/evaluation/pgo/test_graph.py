@@ -205,3 +205,51 @@ def test_a_second_floor_level_and_a_slope():
         g.observe_level(1, [0, 0, 1, 0.16], [0, 0, 1], [0.003])
     with pytest.raises(GraphError, match="keyframe 2"):
         g.observe_level(2, [0, 0, 1, 0.16], [0, 0, 1], [0.003, 0.01])
+
+
+def _tilted_odometry_graph(threshold):
+    """120 keyframes of 1.5 m with 15 deg turns, an odometry tilted by a body-fixed 0.4 deg
+    pitch and 0.2 deg roll, and attitude factors from the untilted "up": no loop."""
+    from scipy.spatial.transform import Rotation
+
+    truth, heading, xy = [np.eye(4)], 0.0, np.zeros(2)
+    for k in range(120):
+        heading += math.radians(15.0) if k % 20 >= 14 else 0.0
+        xy = xy + 1.5 * np.array([math.cos(heading), math.sin(heading)])
+        T = _yaw(heading)
+        T[:2, 3] = xy
+        truth.append(T)
+    tilt = np.eye(4)
+    tilt[:3, :3] = Rotation.from_euler("zyx", [0.0, 0.4, 0.2], degrees=True).as_matrix()
+    odo = [T @ tilt for T in truth]
+    g = PoseGraph(relinearize_threshold=threshold)
+    g.add_first(odo[0])
+    for k in range(1, len(odo)):
+        g.add_next(np.linalg.inv(odo[k - 1]) @ odo[k], [0.004] * 3 + [0.02] * 3)
+        g.add_attitude(k, [0, 0, 1], truth[k][:3, :3].T @ [0, 0, 1], math.radians(0.3))
+    return g
+
+
+def test_a_fine_relinearisation_threshold_reaches_the_batch_optimum():
+    """iSAM2 relinearises a keyframe only when its update exceeds the threshold. At 0.01 rad
+    (0.57 deg, above every sigma here) the incremental solution stays off the batch
+    optimum by 0.064 deg of yaw and 2.4 cm (measured) without any loop; at 1e-4 by 0.004 deg
+    and 1.2 mm."""
+    import gtsam
+
+    def yaw_deg(P):
+        return np.degrees(np.arctan2(P[:, 1, 0], P[:, 0, 0]))
+
+    off = {}
+    for threshold in (0.01, 1e-4):
+        g = _tilted_odometry_graph(threshold)
+        factors, start = g.isam.getFactorsUnsafe(), g.isam.calculateEstimate()
+        batch = gtsam.LevenbergMarquardtOptimizer(factors, start).optimize()
+        best = np.array([batch.atPose3(k).matrix() for k in range(g.n)])
+        P = g.poses()
+        off[threshold] = (
+            np.abs((yaw_deg(P) - yaw_deg(best) + 180.0) % 360.0 - 180.0).max(),
+            np.linalg.norm(P[:, :2, 3] - best[:, :2, 3], axis=1).max(),
+        )
+    assert off[0.01][0] > 0.02 and off[0.01][1] > 0.005  # the stale linearisation
+    assert off[1e-4][0] < 0.005 and off[1e-4][1] < 0.002
