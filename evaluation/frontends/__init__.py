@@ -111,8 +111,8 @@ def make_vineslam_pgo(prior: str = "lidar", odometry_options: dict | None = None
       its LiDAR prior fails, so pgo's wheel factors and the keyframes that the wheels' travel
       alone makes due count the wheels a second time (on the slippery zone, wheels spinning).
     * ``relinearize_threshold=1e-4``: pgo's 0.01 rad is above the graph's odometry, loop,
-      attitude and floor rotation sigmas (<= 0.005 rad); without a loop the graph's yaw left
-      the filter's by up to 0.13 deg at 0.01, 0.06 deg at 1e-4.
+      attitude and floor rotation sigmas (<= 0.005 rad), which let the graph's yaw leave the
+      filter's without any loop.
     """
     from slamgym.evaluation.frontends.slamgym_pgo import SlamgymPgo
 

@@ -32,9 +32,9 @@ def test_registry_builds_the_graph_over_the_filter():
     assert cfg["attitude"] == "imu"  # slamgym-pgo's default; three of its defaults differ:
     assert cfg["ground"] is False and cfg["wheel"] == "off"
     assert cfg["relinearize_threshold"] == 1e-4
-    assert make_frontend("slamgym-pgo").config()["relinearize_threshold"] == 0.01
     assert fe.requires() == fe.odometry.requires() | {"lidar", "imu"}
-    assert make_frontend("slamgym-pgo").config()["name"] == "slamgym-pgo"  # not renamed
+    pgo = make_frontend("slamgym-pgo").config()
+    assert pgo["name"] == "slamgym-pgo" and pgo["relinearize_threshold"] == 0.01  # its own
     # the prior, the filter's options and the graph's parameters reach their parts
     options = {"particles": 7}
     fe = make_frontend("vineslam-pgo", prior="wheel", odometry_options=options, wheel="always")

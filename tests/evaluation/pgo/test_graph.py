@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from slamgym.evaluation.frontends.pgo.graph import GraphError, PoseGraph
 
@@ -210,8 +211,6 @@ def test_a_second_floor_level_and_a_slope():
 def _tilted_odometry_graph(threshold):
     """120 keyframes of 1.5 m with 15 deg turns, an odometry tilted by a body-fixed 0.4 deg
     pitch and 0.2 deg roll, and attitude factors from the untilted "up": no loop."""
-    from scipy.spatial.transform import Rotation
-
     truth, heading, xy = [np.eye(4)], 0.0, np.zeros(2)
     for k in range(120):
         heading += math.radians(15.0) if k % 20 >= 14 else 0.0
