@@ -17,11 +17,10 @@ from __future__ import annotations
 import argparse
 import json
 import pickle
-from dataclasses import replace
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
+from odometry_replay import attach_points  # this directory's script
 
 import slamgym  # noqa: F401  (registers the envs)
 from slamgym.evaluation.frontends import FrontendSpec
@@ -83,9 +82,7 @@ def main(argv=None) -> list[dict]:
     poses = read_tum(args.odometry).poses
     if len(poses) != len(seq):
         raise SystemExit(f"{args.odometry}: {len(poses)} poses for a drive of {len(seq)} scans")
-    env = gym.make("slamgym/Static-v0")  # the env's point conversion (not pickled)
-    spec = replace(spec, lidar_points=FrontendSpec.from_env(env).lidar_points)
-    env.close()
+    spec = attach_points(spec)
     rows = []
     for text in args.options:
         rows.append(replay(spec, seq, poses, args.odometry, json.loads(text), args.delta))

@@ -48,6 +48,27 @@ def record(scenario: str, laps: float, seed: int):
     return replace(spec, lidar_points=None), seq
 
 
+def attach_points(spec):
+    """``spec`` with the env's point conversion, which a pickled drive does not carry."""
+    env = gym.make("slamgym/Static-v0")
+    try:
+        return replace(spec, lidar_points=FrontendSpec.from_env(env).lidar_points)
+    finally:
+        env.close()
+
+
+def load_drive(cache: str, scenario: str, laps: float, seed: int):
+    """(spec, [(obs, time, world <- base_link), ...]) from the pickle ``cache``; recorded there
+    first (``scenario``, ``laps``, ``seed``) when it does not exist."""
+    path = Path(cache)
+    if path.exists():
+        spec, seq = pickle.loads(path.read_bytes())
+    else:
+        spec, seq = record(scenario, laps, seed)
+        path.write_bytes(pickle.dumps((spec, seq), protocol=5))
+    return attach_points(spec), seq
+
+
 def parse_frontends(text: str) -> list[tuple[str, dict]]:
     out, depth, start = [], 0, 0
     for i, ch in enumerate(text + ","):
@@ -100,15 +121,7 @@ def main(argv=None) -> list[dict]:
     ap.add_argument("--cache", required=True, help="pickle of the drive (recorded if absent)")
     ap.add_argument("--frontends", default="lidar", help="name or name:{json}, comma-separated")
     args = ap.parse_args(argv)
-    path = Path(args.cache)
-    if path.exists():
-        spec, seq = pickle.loads(path.read_bytes())
-    else:
-        spec, seq = record(args.scenario, args.laps, args.seed)
-        path.write_bytes(pickle.dumps((spec, seq), protocol=5))
-    env = gym.make("slamgym/Static-v0")  # the env's point conversion (not pickled)
-    spec = replace(spec, lidar_points=FrontendSpec.from_env(env).lidar_points)
-    env.close()
+    spec, seq = load_drive(args.cache, args.scenario, args.laps, args.seed)
     rows = []
     for name, options in parse_frontends(args.frontends):
         rows.append(replay(spec, seq, name, options))

@@ -1,20 +1,15 @@
 """benchmarks/graph_replay.py: the graph over a recorded odometry gives the live graph's poses."""
 
-import importlib.util
-from pathlib import Path
-
 import gymnasium as gym
 import numpy as np
 import pytest
+from bench_scripts import load_script
 
 from slamgym.agents import RouteFollower
 from slamgym.evaluation.frontends import FrontendSpec
 from slamgym.evaluation.frontends.slamgym_pgo import SlamgymPgo
 
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "graph_replay.py"
-spec_ = importlib.util.spec_from_file_location("graph_replay", SCRIPT)
-graph_replay = importlib.util.module_from_spec(spec_)
-spec_.loader.exec_module(graph_replay)
+graph_replay = load_script("graph_replay")
 
 
 def test_the_graph_over_recorded_poses_is_the_live_graph():

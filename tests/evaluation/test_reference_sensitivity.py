@@ -1,21 +1,17 @@
 """benchmarks/reference_sensitivity.py: its two reference errors give the metric what the
 geometry predicts (a straight drive scored against itself)."""
 
-import importlib.util
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
+from bench_scripts import load_script
 
 from slamgym.evaluation.metrics import evaluate
 from slamgym.trajectory import Trajectory
 
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "reference_sensitivity.py"
-spec = importlib.util.spec_from_file_location("reference_sensitivity", SCRIPT)
-sensitivity = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(sensitivity)
+sensitivity = load_script("reference_sensitivity")
 
 
 def circle(radius=10.0, speed=0.5, dt=0.1):
