@@ -19,14 +19,19 @@ BOXES = [
 LIDAR_HEIGHT = 0.96  # m above base_link, as on the robot
 
 
-def cast(origin: np.ndarray, dirs: np.ndarray) -> np.ndarray:
-    """First hit (m) along unit ``dirs`` (..., 3) from ``origin`` (3,) in the room."""
+ROOM = (ROOM_LO, ROOM_HI, BOXES)
+
+
+def cast(origin: np.ndarray, dirs: np.ndarray, scene=ROOM) -> np.ndarray:
+    """First hit (m) along unit ``dirs`` (..., 3) from ``origin`` (3,) inside ``scene``:
+    (lo, hi, boxes) of an axis-aligned room and the boxes (lo, hi) in it."""
+    room_lo, room_hi, boxes = scene
     with np.errstate(divide="ignore", invalid="ignore"):
         inv = 1.0 / dirs
         # inside the room: the nearest exit face
-        t_room = np.min(np.maximum((ROOM_LO - origin) * inv, (ROOM_HI - origin) * inv), -1)
+        t_room = np.min(np.maximum((room_lo - origin) * inv, (room_hi - origin) * inv), -1)
         best = t_room
-        for lo, hi in BOXES:  # slab test
+        for lo, hi in boxes:  # slab test
             t1, t2 = (lo - origin) * inv, (hi - origin) * inv
             t_in = np.max(np.minimum(t1, t2), -1)
             t_out = np.min(np.maximum(t1, t2), -1)
@@ -35,15 +40,15 @@ def cast(origin: np.ndarray, dirs: np.ndarray) -> np.ndarray:
     return best
 
 
-def scan(pose: np.ndarray, rng: np.random.Generator, noise: float = 0.01):
+def scan(pose: np.ndarray, rng: np.random.Generator, noise: float = 0.01, scene=ROOM):
     """(points (M,3) lidar frame, times (M,), rings (M,)) of a static VLP-16 scan with the
-    LiDAR at base_link pose ``pose`` (4x4 room<-base_link) + (0, 0, LIDAR_HEIGHT)."""
+    LiDAR at base_link pose ``pose`` (4x4 scene<-base_link) + (0, 0, LIDAR_HEIGHT)."""
     cfg = LidarConfig()
     T_bl = extrinsic()
     T = pose @ T_bl
     d_sensor = cfg.directions()
     d_room = d_sensor @ T[:3, :3].T
-    r = cast(T[:3, 3], d_room) + rng.normal(0.0, noise, d_room.shape[:2])
+    r = cast(T[:3, 3], d_room, scene) + rng.normal(0.0, noise, d_room.shape[:2])
     ok = (r > cfg.min_range) & (r < cfg.max_range)
     rows, cols = np.nonzero(ok)
     return d_sensor[rows, cols] * r[rows, cols, None], cfg.column_times[cols], rows
