@@ -74,9 +74,9 @@ def _log_likelihood(R, t, observation, maps, ref):
 def test_the_likelihood_prefers_the_true_bay_of_a_repeating_corridor(room_scan, lidar_extrinsic):
     """A map of the whole corridor (its centre line driven, true poses); a scan at the truth
     (10 cm off that line, turned 2 deg) scored there and one period along the corridor (its
-    ambiguity) each way. Within 6 m the three look alike (every pilaster lands on a mapped one): the weights differ
-    by less than 6 log units (measured 0.03 and 4.2). The whole scan reaches the end walls, and
-    the truth wins by more than 12 each way (17.7 and 24.1)."""
+    ambiguity) each way. Within 6 m the three look alike (every pilaster lands on a mapped
+    one): the weights differ by less than 6 log units (measured 0.03 and 4.2). The whole scan
+    reaches the end walls, and the truth wins by more than 12 each way (17.7 and 24.1)."""
     rng = np.random.default_rng(11)
     truth = _pose(0.0, 0.1, math.radians(2.0))
     drive = [_pose(x) for x in np.arange(-10.5, 16.6, 0.75)]  # the centre line, every 0.75 m
