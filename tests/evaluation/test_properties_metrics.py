@@ -46,6 +46,19 @@ def _delta(gt: Trajectory) -> float:
     return max(gt.path_length / 4.0, 1e-3)
 
 
+def _tied(traj: Trajectory, delta: float, tol: float) -> bool:
+    """Whether some pose's pair along ``traj`` is a tie: two later poses equally near Δ, or the
+    nearest one at the tolerance's edge. Only drives of equal steps (which the generator
+    shrinks to) make them, and a rounding of the path's length breaks them either way."""
+    d = traj.distances
+    eps = 1e-8 * (1.0 + float(np.abs(traj.positions).max()))
+    for i in range(len(d) - 1):
+        res = np.sort(np.abs(d[i + 1 :] - d[i] - delta))
+        if abs(res[0] - tol) < eps or (len(res) > 1 and res[1] - res[0] < eps):
+            return True
+    return False
+
+
 @settings(max_examples=30)
 @given(trajectories(min_poses=4))
 def test_a_trajectory_scores_zero_against_itself(gt):
@@ -98,9 +111,11 @@ def test_alignment_never_increases_the_error(pair):
 @given(pairs(), rigid_transforms(), rigid_transforms())
 def test_rpe_is_invariant_under_rigid_motions_of_either_frame(pair, T, U):
     """Relative errors need no alignment: moving either world frame changes nothing (pairs are
-    taken along the reference, which the motion of the estimate leaves as it was)."""
+    taken along the reference, which the motion of the estimate leaves as it was; along the
+    estimate, whose moved copy's path may round differently, unless a pair is a tie)."""
     gt, est = pair
     delta = _delta(gt)
+    assume(not _tied(est, delta, 0.5 * delta))
     a = rpe(gt, est, delta, pairs_from="reference", rel_delta_tol=0.5)
     b = rpe(gt, est.transformed(T), delta, pairs_from="reference", rel_delta_tol=0.5)
     assert np.array_equal(a.i, b.i) and np.array_equal(a.j, b.j)
