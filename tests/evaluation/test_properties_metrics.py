@@ -13,6 +13,7 @@ from scipy.spatial.transform import Rotation
 
 from slamgym.evaluation.alignment import AlignmentError
 from slamgym.evaluation.metrics import MetricsError, ate, evaluate, rotation_angle, rpe
+from slamgym.evaluation.pairs import pairs_by_path
 from slamgym.trajectory import Trajectory
 
 
@@ -44,6 +45,13 @@ def pairs(draw, min_poses: int = 6):
 
 def _delta(gt: Trajectory) -> float:
     return max(gt.path_length / 4.0, 1e-3)
+
+
+def _pairable(traj: Trajectory, delta: float, rel_tol: float) -> bool:
+    """Whether some pose pair lies ``delta`` (± rel_tol x delta) along ``traj``: a drive with
+    one step longer than its other steps together may have none, and rpe then raises."""
+    i, _ = pairs_by_path(traj.distances, delta, rel_tol * delta)
+    return i.size > 0
 
 
 def _tied(traj: Trajectory, delta: float, tol: float) -> bool:
@@ -115,6 +123,7 @@ def test_rpe_is_invariant_under_rigid_motions_of_either_frame(pair, T, U):
     estimate, whose moved copy's path may round differently, unless a pair is a tie)."""
     gt, est = pair
     delta = _delta(gt)
+    assume(_pairable(gt, delta, 0.5) and _pairable(est, delta, 0.5))
     assume(not _tied(est, delta, 0.5 * delta))
     a = rpe(gt, est, delta, pairs_from="reference", rel_delta_tol=0.5)
     b = rpe(gt, est.transformed(T), delta, pairs_from="reference", rel_delta_tol=0.5)
@@ -141,6 +150,7 @@ def test_rte_and_rre_scale_with_the_world(pair, k):
         return Trajectory(t.stamps, poses)
 
     delta = _delta(gt)
+    assume(_pairable(est, delta, 0.5))
     a = rpe(gt, est, delta, rel_delta_tol=0.5)
     b = rpe(scaled(gt), scaled(est), delta * s, rel_delta_tol=0.5)
     assert np.array_equal(a.i, b.i) and np.array_equal(a.j, b.j)
@@ -165,9 +175,15 @@ def test_a_scale_drift_gives_its_rte_exactly(gt, eps):
 
 
 @settings(max_examples=60)
-@given(hnp.arrays(np.float64, (5, 3), elements=st.floats(-4.0, 4.0)))
-def test_rotation_angle_is_the_rotation_vector_norm(rotvecs):
-    assume((np.linalg.norm(rotvecs, axis=1) < np.pi - 1e-6).all())
+@given(
+    hnp.arrays(np.float64, (5, 3), elements=st.floats(-1.0, 1.0)),
+    hnp.arrays(np.float64, 5, elements=st.floats(0.0, np.pi - 1e-6)),
+)
+def test_rotation_angle_is_the_rotation_vector_norm(axes, angles):
+    """Angles from 0 to just below pi about any axis (a zero axis drawn stands for x)."""
+    norms = np.linalg.norm(axes, axis=1, keepdims=True)
+    axes = np.where(norms > 1e-6, axes / np.maximum(norms, 1e-300), [1.0, 0.0, 0.0])
+    rotvecs = axes * angles[:, None]
     R = Rotation.from_rotvec(rotvecs).as_matrix()
     np.testing.assert_allclose(rotation_angle(R), np.linalg.norm(rotvecs, axis=1), atol=1e-9)
 
@@ -176,6 +192,7 @@ def test_rotation_angle_is_the_rotation_vector_norm(rotvecs):
 @given(pairs(), st.floats(1e-6, 0.99))
 def test_metrics_are_finite_and_non_negative(pair, tol):
     gt, est = pair
+    assume(_pairable(est, _delta(gt), 1.0))
     result = evaluate(gt, est, delta_m=_delta(gt), rel_delta_tol=1.0)
     for v in (result.ate_m, result.rte_pct, result.rre_deg_per_m, result.ate_max_m):
         assert np.isfinite(v) and v >= 0
