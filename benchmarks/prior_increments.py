@@ -2,10 +2,10 @@
 
 For each ``--priors`` entry the drive (recorded once by ``odometry_replay.py``'s
 :func:`load_drive`) is run through that prior, and every increment base_link(k-1)<-base_link(k)
-is compared with the truth's: the error E = truth^-1 prior, in the body frame. ``wheel`` is the
-increment the wheel-prior filter moves by (the wheels' translation, the gyro's roll and pitch
-and the blended yaw: ``vineslam_pf.innovation.wheel_gyro_increment``), the LiDAR priors their
-own poses' increments. One JSON line per prior:
+is compared with the truth's: the error E = truth^-1 prior, in the body frame. Each increment is
+the one a ``vineslam`` filter on that prior moves its particles by
+(``VineSlam.prior_increment``: for ``wheel`` the wheels' translation with the gyro's roll,
+pitch and blended yaw; for the LiDAR priors their own poses'). One JSON line per prior:
 
 * ``mad``: robust standard deviations (1.4826 x the median absolute deviation) of the error
   along body x / y / z (mm) and about x / y / z (deg);
@@ -28,38 +28,15 @@ from odometry_replay import load_drive  # this directory's script
 from scipy.optimize import minimize
 from scipy.spatial.transform import Rotation
 
-from slamgym.evaluation.frontends import make_frontend
-from slamgym.evaluation.frontends.base import imu_sample_period, imu_samples
-from slamgym.evaluation.frontends.vineslam_pf.innovation import (
-    gyro_rotation,
-    wheel_gyro_increment,
-)
+from slamgym.evaluation.frontends.vineslam import PRIORS, VineSlam
 
 
-def wheel_increments(spec, seq) -> np.ndarray:
-    """(K-1, 4, 4): the wheel-prior filter's increments (wheels, gyro) over the drive."""
-    wheel = make_frontend("wheel")
-    wheel.reset(spec)
-    R_bi = np.asarray(spec.extrinsics["imu"], dtype=float)[:3, :3]  # base_link <- imu
-    poses, out = [], []
-    for obs, t, _ in seq:
-        poses.append(np.asarray(wheel.update(obs, t), dtype=float))
-        if len(poses) < 2:
-            continue
-        delta = np.linalg.inv(poses[-2]) @ poses[-1]
-        imu = imu_samples(obs, "the wheel increment needs obs['imu']", allow_empty=True)
-        if len(imu):
-            gyro = gyro_rotation(imu[:, :3] @ R_bi.T, imu_sample_period(spec, len(imu)))
-            delta = wheel_gyro_increment(delta, gyro)
-        out.append(delta)
-    return np.array(out)
-
-
-def pose_increments(spec, seq, name: str) -> np.ndarray:
-    fe = make_frontend(name)
-    fe.reset(spec)
-    poses = np.array([np.asarray(fe.update(obs, t), dtype=float) for obs, t, _ in seq])
-    return np.linalg.inv(poses[:-1]) @ poses[1:]
+def increments(spec, seq, prior: str) -> np.ndarray:
+    """(K-1, 4, 4): the increments a ``vineslam`` filter on ``prior`` moves its particles by
+    over the drive (:meth:`VineSlam.prior_increment`; the wheel prior's with the gyro)."""
+    filt = VineSlam(prior=prior)
+    filt.reset(spec)
+    return np.array([filt.prior_increment(obs, t) for obs, t, _ in seq])[1:]
 
 
 def fit_sigma(err: np.ndarray, d: np.ndarray, theta: np.ndarray) -> dict:
@@ -120,9 +97,9 @@ def main(argv=None) -> list[dict]:
     truth = np.linalg.inv(gt[:-1]) @ gt[1:]
     rows = []
     for name in args.priors.split(","):
-        if name not in ("wheel", "lidar", "lidar-inertial"):
-            raise SystemExit(f"--priors: {name!r} is not wheel, lidar or lidar-inertial")
-        inc = wheel_increments(spec, seq) if name == "wheel" else pose_increments(spec, seq, name)
+        if name not in PRIORS:
+            raise SystemExit(f"--priors: {name!r} is not one of {', '.join(PRIORS)}")
+        inc = increments(spec, seq, name)
         rows.append(summarise(name, inc[2:], truth[2:]))  # the first scans have no revolution
         print(json.dumps(rows[-1]), flush=True)
     return rows

@@ -245,15 +245,7 @@ class VineSlam(Frontend):
             raise RuntimeError("VineSlam.update() before reset(spec)")
         t0 = _time.perf_counter()
         # 1. prior: its motion since the last scan
-        prior_pose = np.asarray(self.prior.update(obs, time), dtype=float)
-        first = self._prior_pose is None
-        if first:
-            self._prior_pose = prior_pose
-        delta = np.linalg.inv(self._prior_pose) @ prior_pose
-        self._prior_pose = prior_pose
-        gyro = self._gyro_rotation(obs) if self.gyro and not first else None
-        if gyro is not None:  # else the wheels' rotation, for a revolution without samples
-            delta = wheel_gyro_increment(delta, gyro)
+        delta = self.prior_increment(obs, time)
         fb_delta = None
         if self.fallback is not None:
             fb_pose = np.asarray(self.fallback.update(obs, time), dtype=float)
@@ -342,6 +334,21 @@ class VineSlam(Frontend):
         if self.slip_gain > 0:
             self.slip = float(np.linalg.norm((R.T @ (t - predicted))[:2]))
         return pose.copy()
+
+    def prior_increment(self, obs: dict[str, Any], time: float) -> np.ndarray:
+        """The prior's motion base_link(k-1)<-base_link(k) since the last call (identity on the
+        first), with the gyro's rotation when ``gyro`` is on: what the particles move by
+        (stage 1 of :meth:`update`, which calls it; ``benchmarks/prior_increments.py`` too)."""
+        prior_pose = np.asarray(self.prior.update(obs, time), dtype=float)
+        first = self._prior_pose is None
+        if first:
+            self._prior_pose = prior_pose
+        delta = np.linalg.inv(self._prior_pose) @ prior_pose
+        self._prior_pose = prior_pose
+        gyro = self._gyro_rotation(obs) if self.gyro and not first else None
+        if gyro is not None:  # else the wheels' rotation, for a revolution without samples
+            delta = wheel_gyro_increment(delta, gyro)
+        return delta
 
     def _gyro_rotation(self, obs: dict[str, Any]) -> np.ndarray | None:
         """The gyro's rotation (base_link) over this observation's IMU samples; None when the
