@@ -2,8 +2,9 @@
 
 One :meth:`SensorRig.step` is one revolution of the LiDAR: the HallSim's 20 physics substeps,
 with the IMU sampled after each, each LiDAR column cast from the pose the sensor has when it
-fires, and the camera's 30 Hz frames rendered on time. Noise comes from the ``rng`` the task
-passes (its seeded ``np_random``).
+fires, and the camera's 30 Hz frames rendered on time. The IMU's samples are computed in
+batches after the substeps they belong to, with the RNG's draws in the same order. Noise comes
+from the ``rng`` the task passes (its seeded ``np_random``).
 """
 
 from __future__ import annotations
@@ -54,6 +55,9 @@ class SensorRig:
             Camera(sim.model, C.CAMERA, camera_config) if camera_config is not None else None
         )
         self._imu_buf = np.zeros((C.SUBSTEPS, 10))
+        # the true gyro, accelerometer and attitude after each substep, sampled in one batch
+        self._imu_true = np.zeros((C.SUBSTEPS, 10))
+        self._imu_index = np.r_[sim.gyro, sim.accel, sim.quat]
         self._poses = np.zeros((C.SUBSTEPS + 1, 4, 4))
         self._last_frame: np.ndarray | None = None
         self._next_frame_time = 0.0
@@ -102,19 +106,21 @@ class SensorRig:
         d = sim.data
         self._poses[0] = sim.base_pose()
         frames: list[tuple[float, np.ndarray]] = []
+        true, imu, sampled = self._imu_true, self._imu_buf, 0
         self.lidar.begin_scan()
         for k in range(C.SUBSTEPS):
             if self.camera is not None and d.time >= self._next_frame_time - 1e-9:
+                # the IMU's draws before the frame's, in time order, as sampled one by one
+                self.imu.samples(true[sampled:k], rng, imu[sampled:k])
+                sampled = k
                 frames.append((d.time, self.camera.render(d, rng)))
                 self._next_frame_time += 1.0 / self.camera.config.rate_hz
             sim.substep()
             # sensordata and geom poses are those of the state at the start of this substep
-            self.imu.sample(
-                d.sensordata[sim.gyro], d.sensordata[sim.accel], d.sensordata[sim.quat], rng,
-                self._imu_buf[k],
-            )  # fmt: skip
-            self._poses[k + 1] = sim.base_pose()
+            true[k] = d.sensordata[self._imu_index]
+            sim.base_pose_into(self._poses[k + 1])
             self.lidar.cast_dynamic(d, k, self._poses[k], self._poses[k + 1])
+        self.imu.samples(true[sampled:], rng, imu[sampled:])
         ranges = self.lidar.end_scan(self._poses, rng)
         unit = self.lidar.unit
         reflectivity = None if unit is None else unit.reflectivity

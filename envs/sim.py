@@ -216,6 +216,10 @@ class HallSim:
         """world<-base_link now (4x4)."""
         return pose_from_qpos(self.data.qpos[self.free_qpos : self.free_qpos + 7])
 
+    def base_pose_into(self, out: np.ndarray) -> None:
+        """Write :meth:`base_pose` into ``out`` (4x4), the same values without new arrays."""
+        pose_from_qpos_into(self.data.qpos, self.free_qpos, out)
+
     def twist(self, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """base_link's linear (m/s) and angular (rad/s) velocity in the world frame; ``T`` is
         its pose now."""
@@ -278,3 +282,29 @@ def pose_matrix(mat, qpos, adr):
         T[i, 3] = qpos[adr + i]
     T[3, 3] = 1.0
     return T
+
+
+@njit(cache=True, nogil=True)
+def pose_from_qpos_into(qpos, adr, out):
+    """:func:`slamgym.transforms.pose_from_qpos` of ``qpos[adr : adr + 7]`` written into
+    ``out`` (4x4), with the same arithmetic."""
+    w, x, y, z = qpos[adr + 3], qpos[adr + 4], qpos[adr + 5], qpos[adr + 6]
+    out[0, 0], out[0, 1], out[0, 2] = (
+        1 - 2 * (y * y + z * z),
+        2 * (x * y - w * z),
+        2 * (x * z + w * y),
+    )
+    out[1, 0], out[1, 1], out[1, 2] = (
+        2 * (x * y + w * z),
+        1 - 2 * (x * x + z * z),
+        2 * (y * z - w * x),
+    )
+    out[2, 0], out[2, 1], out[2, 2] = (
+        2 * (x * z - w * y),
+        2 * (y * z + w * x),
+        1 - 2 * (x * x + y * y),
+    )
+    for i in range(3):
+        out[i, 3] = qpos[adr + i]
+        out[3, i] = 0.0
+    out[3, 3] = 1.0

@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 GRAVITY = 9.81
 _DEG = math.pi / 180.0
@@ -117,29 +118,54 @@ class Imu:
         out: np.ndarray,
     ) -> None:
         """Write one sample [gyro xyz, accel xyz, quat wxyz] into ``out`` (10,)."""
-        c = self.config
-        if self._axes is not None:
-            gyro, accel = self._axes[0] @ gyro, self._axes[1] @ accel
-        self._gyro_bias += rng.normal(0.0, c.gyro_bias_stability * self._walk, 3)
-        self._accel_bias += rng.normal(0.0, c.accel_bias_stability * self._walk, 3)
-        g = gyro + self._gyro_bias + rng.normal(0.0, c.gyro_noise_std, 3)
-        a = accel + self._accel_bias + rng.normal(0.0, c.accel_noise_std, 3)
-        out[0:3] = g
-        out[3:6] = a
-        if c.true_orientation:
-            out[6:10] = true_quat
-        else:
-            self._integrate(g, a)
-            out[6:10] = self._quat
+        true = np.concatenate([gyro, accel, true_quat])[None]
+        self.samples(true, rng, out.reshape(1, 10))
 
-    def _integrate(self, gyro: np.ndarray, accel: np.ndarray) -> None:
-        # Scalar float math: on 3-vectors numpy's per-call overhead is most of the cost
-        # (20 samples per LiDAR step), and the arithmetic is the same.
-        gx, gy, gz = gyro.tolist()
-        ax, ay, az = accel.tolist()
-        gain = self.config.orientation_gain
+    def samples(self, true: np.ndarray, rng: np.random.Generator, out: np.ndarray) -> None:
+        """Write the samples of ``true`` (n, 10), rows [gyro xyz, accel xyz, quat wxyz] of the
+        true rate, proper acceleration and attitude in time order, into ``out`` (n, 10).
+
+        The same values from the same draws of ``rng`` as ``n`` calls of :meth:`sample`: per
+        sample 3 gyro-bias steps, 3 accelerometer-bias steps, 3 gyro and 3 accelerometer noises.
+        """
+        n = len(true)
+        if n == 0:
+            return
+        c = self.config
+        gyro, accel = true[:, 0:3].copy(), true[:, 3:6].copy()
+        if self._axes is not None:
+            # row by row: numpy's 3x3 @ (3,) rounds differently from a batched matmul
+            for k in range(n):
+                gyro[k] = self._axes[0] @ gyro[k]
+                accel[k] = self._axes[1] @ accel[k]
+        z = rng.standard_normal((n, 4, 3))
+        # rng.normal(0, s, 3) is 0.0 + s * z: the same arithmetic, one draw for all samples
+        gyro_bias = _walk(self._gyro_bias, 0.0 + (c.gyro_bias_stability * self._walk) * z[:, 0])
+        accel_bias = _walk(self._accel_bias, 0.0 + (c.accel_bias_stability * self._walk) * z[:, 1])
+        self._gyro_bias, self._accel_bias = gyro_bias[-1].copy(), accel_bias[-1].copy()
+        out[:, 0:3] = gyro + gyro_bias + (0.0 + c.gyro_noise_std * z[:, 2])
+        out[:, 3:6] = accel + accel_bias + (0.0 + c.accel_noise_std * z[:, 3])
+        if c.true_orientation:
+            out[:, 6:10] = true[:, 6:10]
+        else:
+            _attitude(self._quat, out, c.orientation_gain, self.dt)
+            self._quat = out[-1, 6:10].copy()
+
+
+def _walk(start: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """(n, 3) bias after each of ``steps``, added one at a time from ``start``."""
+    return np.cumsum(np.vstack([start, steps]), axis=0)[1:]
+
+
+@njit(cache=True, nogil=True)
+def _attitude(quat, out, gain, dt):
+    """The on-board attitude filter over the samples ``out[:, 0:6]`` (noisy gyro, accel),
+    from ``quat``; writes each sample's attitude into ``out[:, 6:10]``."""
+    w, x, y, z = quat[0], quat[1], quat[2], quat[3]
+    for k in range(out.shape[0]):
+        gx, gy, gz = out[k, 0], out[k, 1], out[k, 2]
+        ax, ay, az = out[k, 3], out[k, 4], out[k, 5]
         norm_a = math.sqrt(ax * ax + ay * ay + az * az)
-        w, x, y, z = self._quat.tolist()
         if gain > 0 and abs(norm_a - GRAVITY) < 0.5:
             # Mahony-style correction: rotate the estimated "up" toward the measured one.
             ux, uy, uz = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
@@ -149,7 +175,7 @@ class Imu:
             gz += gain * (bx * uy - by * ux)
         rate = math.sqrt(gx * gx + gy * gy + gz * gz)
         if rate > 0:
-            half = rate * self.dt / 2
+            half = rate * dt / 2
             s = math.sin(half)
             bw, bx, by, bz = math.cos(half), gx / rate * s, gy / rate * s, gz / rate * s
             qw = w * bw - x * bx - y * by - z * bz
@@ -157,4 +183,5 @@ class Imu:
             qy = w * by - x * bz + y * bw + z * bx
             qz = w * bz + x * by - y * bx + z * bw
             n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
-            self._quat = np.array((qw / n, qx / n, qy / n, qz / n))
+            w, x, y, z = qw / n, qx / n, qy / n, qz / n
+        out[k, 6], out[k, 7], out[k, 8], out[k, 9] = w, x, y, z

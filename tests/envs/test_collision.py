@@ -1,4 +1,4 @@
-"""The collision test's compiled loops and the free joint's pose matrix, against plain code."""
+"""The collision test's compiled loops and the free joint's pose matrices, against plain code."""
 
 import math
 
@@ -6,7 +6,8 @@ import mujoco
 import numpy as np
 
 from slamgym.envs.collision import anyone_within, pushing
-from slamgym.envs.sim import pose_matrix
+from slamgym.envs.sim import pose_from_qpos_into, pose_matrix
+from slamgym.transforms import pose_from_qpos
 
 
 def test_pose_matrix_is_the_numpy_construction():
@@ -22,6 +23,16 @@ def test_pose_matrix_is_the_numpy_construction():
         got = pose_matrix(mat, qpos, adr)
         np.testing.assert_array_equal(got, expected)
         assert got is not pose_matrix(mat, qpos, adr)  # a new array each call (info keeps it)
+
+
+def test_pose_from_qpos_into_is_pose_from_qpos_bit_for_bit():
+    rng = np.random.default_rng(4)
+    out = np.full((4, 4), np.nan)
+    for _ in range(200):
+        qpos = rng.normal(size=12)  # quaternions as they come, not normalised
+        adr = int(rng.integers(0, 5))
+        pose_from_qpos_into(qpos, adr, out)
+        np.testing.assert_array_equal(out, pose_from_qpos(qpos[adr : adr + 7]))
 
 
 def test_pushing_finds_the_first_push_and_skips_support():

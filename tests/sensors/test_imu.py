@@ -64,3 +64,38 @@ def test_orientation_filter_yaw_drifts_with_gyro_bias_only():
 def test_bad_config_names_the_value(field):
     with pytest.raises(ValueError, match=field):
         ImuConfig(**{field: -1.0})
+
+
+@pytest.mark.parametrize("true_orientation", [False, True])
+def test_batches_of_samples_equal_samples_one_by_one(true_orientation):
+    """The rig samples the IMU in batches (between camera frames): any split of a drive into
+    batches gives the same samples bit for bit, and leaves the RNG where it was."""
+    cfg = ImuConfig(true_orientation=true_orientation)
+    rng = np.random.default_rng(11)
+    axes = np.eye(3) + rng.normal(0.0, 0.003, (3, 3)), np.eye(3) + rng.normal(0.0, 0.003, (3, 3))
+    n = 300
+    turn = np.array([math.cos(0.3), 0.0, 0.0, math.sin(0.3)])
+    true = np.hstack(
+        [
+            rng.normal(0.0, 0.3, (n, 3)),
+            rng.normal(0.0, 0.3, (n, 3)) + [0.0, 0.0, GRAVITY],
+            np.tile(turn, (n, 1)),
+        ]
+    )
+    true[:40, 0:3] = 0.0  # at rest: the filter's zero-rate branch
+    outs, draws = [], []
+    for splits in ([1] * n, [n], [7, 0, 13, 20] * 15):
+        imu, r = Imu(cfg), np.random.default_rng(5)
+        imu.reset(turn, r)
+        imu.set_unit(*axes)
+        out, start = np.zeros((n, 10)), 0
+        for size in splits:
+            imu.samples(true[start : start + size], r, out[start : start + size])
+            start += size
+        outs.append(out)
+        draws.append(r.random())
+    for out, draw in zip(outs[1:], draws[1:], strict=True):
+        assert np.array_equal(out, outs[0])
+        assert draw == draws[0]
+    # the attitude filter moved the estimate away from the true one (it integrates the noise)
+    assert true_orientation or np.abs(outs[0][-1, 6:10] - turn).max() > 1e-4
