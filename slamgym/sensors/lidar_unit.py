@@ -147,9 +147,23 @@ def calibrated_reflectivity(ranges, t_echo, energy) -> np.ndarray:
     """(R, C) uint8: the VLP-16's calibrated reflectivity of each reported echo, "0 to 100 for
     reflectivities from 0 % to 100 %" of diffuse reflectors (manual §6.1): the echo energy
     times r² (the range compensation), i.e. 100 ρ cos θ for one surface; 0 where no return."""
-    with np.errstate(invalid="ignore", over="ignore"):  # no echo: inf range x 0 energy
-        value = np.rint(100.0 * energy * np.square(t_echo, dtype=np.float32))
-    return np.where(ranges > 0, np.clip(value, 0, 255), 0).astype(np.uint8)
+    out = np.empty(ranges.shape, dtype=np.uint8)
+    _reflectivity(ranges, t_echo, energy, out)
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _reflectivity(ranges, t_echo, energy, out):
+    """calibrated_reflectivity's loop: rint(100 e r²) in float32, clipped to 0..255."""
+    hundred = np.float32(100.0)
+    for i in range(ranges.shape[0]):
+        for j in range(ranges.shape[1]):
+            if not ranges[i, j] > 0:
+                out[i, j] = 0
+                continue
+            t = t_echo[i, j]
+            value = np.rint(hundred * energy[i, j] * (t * t))
+            out[i, j] = np.uint8(min(max(value, np.float32(0.0)), np.float32(255.0)))
 
 
 @njit(cache=True, nogil=True)

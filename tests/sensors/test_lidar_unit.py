@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from slamgym.sensors.lidar_unit import _MIN_COS, _fill_rays, _measure
+from slamgym.sensors.lidar_unit import _MIN_COS, _fill_rays, _measure, calibrated_reflectivity
 from slamgym.sensors.mixed_pixels import echoes
 
 
@@ -75,3 +75,23 @@ def test_measure_is_the_numpy_echo_model(incidence, threshold, resolution):
     # float32 sums against float64 ones: a range on a half step may round to its neighbour
     assert (diff > 1e-5 * expected[kept]).mean() < 0.002
     assert diff.max() <= resolution + 1e-5 * expected.max()
+
+
+def test_calibrated_reflectivity_is_rint_of_100_e_r2_in_float32():
+    """The compiled loop against the formula in numpy: rint(100 e r²) in float32, clipped to
+    0..255, 0 where there is no return (misses, and returns the driver dropped)."""
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        t = rng.uniform(0.5, 120.0, (16, 1800)).astype(np.float32)
+        t[rng.random(t.shape) < 0.1] = np.inf
+        e = (rng.uniform(0.0, 1.6, t.shape) / np.square(t)).astype(np.float32)
+        e[~np.isfinite(t)] = 0.0
+        e[1, :10] = 10.0 / np.square(t[1, :10])  # above 255: clipped
+        ranges = np.where(np.isfinite(t) & (rng.random(t.shape) > 0.05), t, 0).astype(np.float32)
+        with np.errstate(invalid="ignore", over="ignore"):
+            value = np.rint(100.0 * e * np.square(t, dtype=np.float32))
+        expected = np.where(ranges > 0, np.clip(value, 0, 255), 0).astype(np.uint8)
+        got = calibrated_reflectivity(ranges, t, e)
+        assert got.dtype == np.uint8
+        np.testing.assert_array_equal(got, expected)
+        assert (got[1, :10][ranges[1, :10] > 0] == 255).all()
