@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from slamgym.evaluation.frontends.vineslam_pf.features import extract_features
+from slamgym.evaluation.frontends.vineslam_pf.semiplanes import fit_semiplanes
 from slamgym.sensors.lidar import LidarConfig
 
 # room: walls x = -6 / +8, y = -5 / +4, floor z = 0, ceiling z = 4 (base_link frame at the
@@ -54,6 +56,20 @@ def scan(pose: np.ndarray, rng: np.random.Generator, noise: float = 0.01, scene=
     return d_sensor[rows, cols] * r[rows, cols, None], cfg.column_times[cols], rows
 
 
+def features(pose: np.ndarray, rng: np.random.Generator, scene=ROOM, max_range=None):
+    """(corners, planars, semiplanes) in base_link of a :func:`scan` at ``pose`` in ``scene``,
+    as the filter extracts them; points beyond ``max_range`` (m) dropped first."""
+    pts, times, rings = scan(pose, rng, scene=scene)
+    if max_range is not None:
+        keep = np.linalg.norm(pts, axis=1) < max_range
+        pts, times, rings = pts[keep], times[keep], rings[keep]
+    c, p = extract_features(pts, times, rings, 16, 1800, 0.1, rng=rng)
+    T_bl = extrinsic()
+    R, t = T_bl[:3, :3], T_bl[:3, 3]
+    planes = fit_semiplanes((pts @ R.T + t)[::7], rng)
+    return c @ R.T + t, p @ R.T + t, planes
+
+
 def extrinsic() -> np.ndarray:
     T = np.eye(4)
     T[2, 3] = LIDAR_HEIGHT
@@ -63,6 +79,11 @@ def extrinsic() -> np.ndarray:
 @pytest.fixture(scope="session")
 def room_scan():
     return scan
+
+
+@pytest.fixture(scope="session")
+def room_features():
+    return features
 
 
 @pytest.fixture(scope="session")

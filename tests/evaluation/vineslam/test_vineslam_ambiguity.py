@@ -6,7 +6,6 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from slamgym.evaluation.frontends.vineslam_pf.features import extract_features
 from slamgym.evaluation.frontends.vineslam_pf.likelihood import (
     associate,
     point_log_likelihood,
@@ -15,7 +14,7 @@ from slamgym.evaluation.frontends.vineslam_pf.likelihood import (
 from slamgym.evaluation.frontends.vineslam_pf.motion import MotionNoise, propagate
 from slamgym.evaluation.frontends.vineslam_pf.particles import ParticleSet
 from slamgym.evaluation.frontends.vineslam_pf.resampling import systematic_resample
-from slamgym.evaluation.frontends.vineslam_pf.semiplanes import SemiplaneMap, fit_semiplanes
+from slamgym.evaluation.frontends.vineslam_pf.semiplanes import SemiplaneMap
 from slamgym.evaluation.frontends.vineslam_pf.voxel_map import FeatureVoxelMap
 
 # a 30 m corridor, 4 m wide: pilasters on both walls, mirrored, every PERIOD m; only its two
@@ -34,20 +33,6 @@ def _pose(x=0.0, y=0.0, yaw=0.0):
     T[:3, :3] = Rotation.from_euler("z", yaw).as_matrix()
     T[:3, 3] = x, y, 0.0
     return T
-
-
-def _observe(room_scan, T_bl, pose, rng, scene=None, max_range=None):
-    """Corners, planars and semiplanes (base_link) of a scan at ``pose``; points beyond
-    ``max_range`` (m) dropped."""
-    kw = {} if scene is None else {"scene": scene}
-    pts, times, rings = room_scan(pose, rng, **kw)
-    if max_range is not None:
-        keep = np.linalg.norm(pts, axis=1) < max_range
-        pts, times, rings = pts[keep], times[keep], rings[keep]
-    c, p = extract_features(pts, times, rings, 16, 1800, 0.1, rng=rng)
-    R, t = T_bl[:3, :3], T_bl[:3, 3]
-    planes = fit_semiplanes((pts @ R.T + t)[::7], rng)
-    return c @ R.T + t, p @ R.T + t, planes
 
 
 def _map(scans):
@@ -71,7 +56,7 @@ def _log_likelihood(R, t, observation, maps, ref):
     return ll + semiplane_log_likelihood(R, t, pairs, 0.005, 0.02)
 
 
-def test_the_likelihood_prefers_the_true_bay_of_a_repeating_corridor(room_scan, lidar_extrinsic):
+def test_the_likelihood_prefers_the_true_bay_of_a_repeating_corridor(room_features):
     """A map of the whole corridor (its centre line driven, true poses); a scan at the truth
     (10 cm off that line, turned 2 deg) scored there and one period along the corridor (its
     ambiguity) each way. Within 6 m the three look alike (every pilaster lands on a mapped
@@ -80,10 +65,10 @@ def test_the_likelihood_prefers_the_true_bay_of_a_repeating_corridor(room_scan, 
     rng = np.random.default_rng(11)
     truth = _pose(0.0, 0.1, math.radians(2.0))
     drive = [_pose(x) for x in np.arange(-10.5, 16.6, 0.75)]  # the centre line, every 0.75 m
-    maps = _map((_observe(room_scan, lidar_extrinsic, T, rng, CORRIDOR), T) for T in drive)
+    maps = _map((room_features(T, rng, CORRIDOR), T) for T in drive)
     poses = [truth, _pose(PERIOD) @ truth, _pose(-PERIOD) @ truth]  # along the corridor
-    near = _observe(room_scan, lidar_extrinsic, truth, rng, CORRIDOR, max_range=6.0)
-    full = _observe(room_scan, lidar_extrinsic, truth, rng, CORRIDOR)
+    near = room_features(truth, rng, CORRIDOR, max_range=6.0)
+    full = room_features(truth, rng, CORRIDOR)
     # each pose scored as a cloud gathered there would be: semiplanes associated at it
     ll_near, ll_full = (
         np.array([_log_likelihood(T[None, :3, :3], T[None, :3, 3], obs, maps, T)[0] for T in poses])
@@ -93,9 +78,7 @@ def test_the_likelihood_prefers_the_true_bay_of_a_repeating_corridor(room_scan, 
     assert np.all(ll_full[0] - ll_full[1:] > 12.0), ll_full
 
 
-def test_the_filter_holds_its_pose_when_the_prior_drifts_by_a_known_bias(
-    room_scan, lidar_extrinsic
-):
+def test_the_filter_holds_its_pose_when_the_prior_drifts_by_a_known_bias(room_features):
     """The robot stands still in the room; the prior reports 5 mm forward and 0.1 deg left a
     scan (a LiDAR odometry drifting), so after 80 scans it is 0.40 m and 8 deg off. Every
     particle follows the prior with vineslam's default noise (no fallback); the map holds the
@@ -104,7 +87,7 @@ def test_the_filter_holds_its_pose_when_the_prior_drifts_by_a_known_bias(
     the last 40 scans, measured 1.8)."""
     rng = np.random.default_rng(7)
     truth = _pose(0.5, -0.3, math.radians(25.0))
-    maps = _map([(_observe(room_scan, lidar_extrinsic, truth, rng), truth)])
+    maps = _map([(room_features(truth, rng), truth)])
     particles = ParticleSet.around(truth, 100)
     bias = _pose(0.005, 0.0, math.radians(0.1))
     prior = truth.copy()
@@ -112,7 +95,7 @@ def test_the_filter_holds_its_pose_when_the_prior_drifts_by_a_known_bias(
     for _ in range(80):
         prior = prior @ bias
         propagate(particles, bias, MotionNoise(), rng)
-        obs = _observe(room_scan, lidar_extrinsic, truth, rng)
+        obs = room_features(truth, rng)
         particles.log_w = _log_likelihood(particles.R, particles.t, obs, maps, particles.mean())
         estimate = particles.mean()
         errors.append(

@@ -5,7 +5,6 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from slamgym.evaluation.frontends.vineslam_pf.features import extract_features
 from slamgym.evaluation.frontends.vineslam_pf.likelihood import (
     associate,
     point_log_likelihood,
@@ -14,18 +13,8 @@ from slamgym.evaluation.frontends.vineslam_pf.likelihood import (
 from slamgym.evaluation.frontends.vineslam_pf.motion import MotionNoise, propagate
 from slamgym.evaluation.frontends.vineslam_pf.particles import ParticleSet
 from slamgym.evaluation.frontends.vineslam_pf.resampling import systematic_resample
-from slamgym.evaluation.frontends.vineslam_pf.semiplanes import SemiplaneMap, fit_semiplanes
+from slamgym.evaluation.frontends.vineslam_pf.semiplanes import SemiplaneMap
 from slamgym.evaluation.frontends.vineslam_pf.voxel_map import FeatureVoxelMap
-
-
-def _observe(room_scan, T_bl, pose, rng):
-    """Corners, planars and semiplanes (base_link) of a scan taken at ``pose``."""
-    pts, times, rings = room_scan(pose, rng)
-    c, p = extract_features(pts, times, rings, 16, 1800, 0.1, rng=rng)
-    R, t = T_bl[:3, :3], T_bl[:3, 3]
-    base = pts @ R.T + t
-    planes = fit_semiplanes(base[::7], rng)
-    return c @ R.T + t, p @ R.T + t, planes
 
 
 def _pose(x, y, z, roll, pitch, yaw):
@@ -35,13 +24,13 @@ def _pose(x, y, z, roll, pitch, yaw):
     return T
 
 
-def test_point_likelihood_peaks_at_the_true_pose(room_scan, lidar_extrinsic):
+def test_point_likelihood_peaks_at_the_true_pose(room_features):
     rng = np.random.default_rng(0)
     truth = _pose(0.3, -0.4, 0.0, 0.0, 0.0, 0.2)
-    corners, planars, _ = _observe(room_scan, lidar_extrinsic, truth, rng)
+    corners, planars, _ = room_features(truth, rng)
     grid = FeatureVoxelMap("plane")
     grid.insert(planars @ truth[:3, :3].T + truth[:3, 3])
-    c2, p2, _ = _observe(room_scan, lidar_extrinsic, truth, rng)  # a second, noisy scan
+    c2, p2, _ = room_features(truth, rng)  # a second, noisy scan
     shifts = np.linspace(-0.2, 0.2, 9)
     poses = [truth @ _pose(dx, 0, 0, 0, 0, 0) for dx in shifts]
     R = np.stack([T[:3, :3] for T in poses])
@@ -51,14 +40,14 @@ def test_point_likelihood_peaks_at_the_true_pose(room_scan, lidar_extrinsic):
     assert ll[4] - ll[0] > 1.0 and ll[4] - ll[-1] > 1.0
 
 
-def test_filter_converges_from_a_spread(room_scan, lidar_extrinsic):
+def test_filter_converges_from_a_spread(room_features):
     """Map from one scan at the true pose; particles spread uniformly +-0.5 m in x and y,
     +-10 deg in yaw, +-0.1 m in z and +-2 deg in roll and pitch around a centre 0.3 m and
     5 deg off the truth; the weighted mean converges to < 5 cm and < 1 deg within 15 updates
     on fresh noisy scans from the true pose."""
     rng = np.random.default_rng(3)
     truth = _pose(0.5, -0.3, 0.0, 0.0, 0.0, math.radians(25.0))
-    corners, planars, planes = _observe(room_scan, lidar_extrinsic, truth, rng)
+    corners, planars, planes = room_features(truth, rng)
     Rt, tt = truth[:3, :3], truth[:3, 3]
     cmap, pmap, smap = FeatureVoxelMap("line"), FeatureVoxelMap("plane"), SemiplaneMap()
     cmap.insert(corners @ Rt.T + tt)
@@ -75,7 +64,7 @@ def test_filter_converges_from_a_spread(room_scan, lidar_extrinsic):
     noise = MotionNoise(floor_trans=0.01, floor_rot=math.radians(0.3), off_plane_scale=0.5)
     for _ in range(15):
         propagate(particles, np.eye(4), noise, rng)
-        c, p, obs_planes = _observe(room_scan, lidar_extrinsic, truth, rng)
+        c, p, obs_planes = room_features(truth, rng)
         ref = particles.mean()
         ll = point_log_likelihood(particles.R, particles.t, c, cmap, 0.08, 5.0)
         ll += point_log_likelihood(particles.R, particles.t, p, pmap, 0.08, 20.0)
@@ -91,16 +80,14 @@ def test_filter_converges_from_a_spread(room_scan, lidar_extrinsic):
     assert angle < 1.0, angle
 
 
-def test_a_share_on_the_fallback_motion_holds_the_pose_when_the_prior_spins(
-    room_scan, lidar_extrinsic
-):
+def test_a_share_on_the_fallback_motion_holds_the_pose_when_the_prior_spins(room_features):
     """The robot stands still; the prior reports a 10 deg turn per scan (a LiDAR odometry
     failing). 80 % of the particles follow it, 20 % the fallback (no motion); after 10 scans
     the weighted mean is still at the true pose (< 3 cm, < 1 deg): the map's likelihood picks
     the fallback's particles every scan."""
     rng = np.random.default_rng(5)
     truth = _pose(0.5, -0.3, 0.0, 0.0, 0.0, math.radians(25.0))
-    corners, planars, planes = _observe(room_scan, lidar_extrinsic, truth, rng)
+    corners, planars, planes = room_features(truth, rng)
     Rt, tt = truth[:3, :3], truth[:3, 3]
     cmap, pmap, smap = FeatureVoxelMap("line"), FeatureVoxelMap("plane"), SemiplaneMap()
     cmap.insert(corners @ Rt.T + tt)
@@ -114,7 +101,7 @@ def test_a_share_on_the_fallback_motion_holds_the_pose_when_the_prior_spins(
         fb = rng.random(len(particles)) < 0.2
         propagate(particles, np.eye(4), noise, rng, fb)
         propagate(particles, spin, noise, rng, ~fb)
-        c, p, obs_planes = _observe(room_scan, lidar_extrinsic, truth, rng)
+        c, p, obs_planes = room_features(truth, rng)
         ref = particles.mean()
         ll = point_log_likelihood(particles.R, particles.t, c, cmap, 0.08, 5.0)
         ll += point_log_likelihood(particles.R, particles.t, p, pmap, 0.08, 20.0)
