@@ -45,7 +45,7 @@ test: setup
 	$(BIN)/python -m pytest -q
 
 # the main job: the eight benchmark systems on the six scenarios, Tables 4.1 / 4.2, files in
-# bench_results/. One lap by default (about 1.5 h on 2 cores, docs/performance.md); LAPS=2 is the
+# bench_results/. One lap by default (1.5–2 h on 2 cores, docs/performance.md); LAPS=2 is the
 # seed's protocol.
 bench: setup
 	$(BIN)/slamgym bench --laps $(or $(LAPS),1) --out bench_results --force
