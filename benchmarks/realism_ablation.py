@@ -89,11 +89,11 @@ def table(rows: list[dict], scenario: str, laps: float, seeds: list[int]) -> str
     for r in rows:
         values = " | ".join(f"{r[k]:{f}}" for k, _, f in COLUMNS)
         lines.append(f"| {r['profile']} | {r['seed']} | {values} |")
+    if len({r["seed"] for r in rows}) < 2:
+        return "\n".join(lines) + "\n"
     by_profile: dict[str, dict[int, dict]] = {}
     for r in rows:
         by_profile.setdefault(r["profile"], {})[r["seed"]] = r
-    if len({r["seed"] for r in rows}) < 2:
-        return "\n".join(lines) + "\n"
     lines += ["", "Mean ± standard deviation over the seeds:", "", "| profile | n " + head, rule]
     for name, runs in by_profile.items():
         cells = []

@@ -24,7 +24,7 @@ from slamgym.envs.uneven_floor import uneven_floor_model
 from slamgym.paths import asset_path
 from slamgym.physics import PhysicsCheck, check_physics, warning_counts
 from slamgym.realism import FloorRealism
-from slamgym.transforms import pose, pose_from_qpos, quat_to_mat, rpy_from_mat, yaw_quat
+from slamgym.transforms import pose, quat_to_mat, rpy_from_mat, yaw_quat
 
 #: roll or pitch beyond this (rad) is tipped over
 TIP_ANGLE = math.radians(60.0)
@@ -213,11 +213,14 @@ class HallSim:
         return self.data.qpos[self.wheel_qpos]
 
     def base_pose(self) -> np.ndarray:
-        """world<-base_link now (4x4)."""
-        return pose_from_qpos(self.data.qpos[self.free_qpos : self.free_qpos + 7])
+        """world<-base_link now (4x4, a new array)."""
+        out = np.empty((4, 4))
+        self.base_pose_into(out)
+        return out
 
     def base_pose_into(self, out: np.ndarray) -> None:
-        """Write :meth:`base_pose` into ``out`` (4x4), the same values without new arrays."""
+        """Write :meth:`base_pose` into ``out`` (4x4) without a new array (the sensor rig's
+        21 substep poses a step)."""
         pose_from_qpos_into(self.data.qpos, self.free_qpos, out)
 
     def twist(self, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
